@@ -1,0 +1,11 @@
+add_library(dem STATIC
+  state.cc packing.cc system.cc specimen.cc io_util.cc)
+target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_options(dem PRIVATE ${FDC_WARNINGS})
+if(FDC_NATIVE)
+  target_compile_options(dem PUBLIC -march=native)
+endif()
+if(FDC_SANITIZE)
+  target_compile_options(dem PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(dem PUBLIC -fsanitize=address,undefined)
+endif()

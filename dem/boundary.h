@@ -1,0 +1,48 @@
+// Boundary groups of elements (DESIGN.md 3.9): fixed, prescribed velocity (per
+// degree of freedom), applied force per element, or a rigid platen that moves as
+// one body along Y under a prescribed total force (its X and rotation held).
+// Prescribed velocities and forces ramp smoothly from 0 over ramp_time
+// (0.5 (1 - cos(pi t / ramp_time))).
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace dem
+{
+  enum class GroupKind
+  {
+    kinematic, ///< the dofs in fix_x/fix_y/fix_rotation follow (vx, vy, 0)
+    force,     ///< (fx, fy) applied on every element, motion free
+    platen     ///< rigid in Y under total force fy_total; x and rotation held
+  };
+
+  struct BoundaryGroup
+  {
+    std::string name;
+    GroupKind kind = GroupKind::kinematic;
+    bool fix_x = true, fix_y = true, fix_rotation = true;
+    double vx = 0.0, vy = 0.0;         // m/s (kinematic)
+    double fx = 0.0, fy = 0.0;         // N per element (force)
+    double fy_total = 0.0;             // N (platen)
+    double ramp_time = 0.0;            // s
+    std::vector<std::size_t> members;  // local element indices
+
+    // state of a platen
+    double platen_vy = 0.0;
+    double platen_mass = 0.0;
+
+    // observers: reaction (sum of internal forces on the members) of the last step
+    double reaction_x = 0.0, reaction_y = 0.0;
+
+    double ramp(double t) const
+    {
+      if (ramp_time <= 0.0 || t >= ramp_time)
+        return 1.0;
+      if (t <= 0.0)
+        return 0.0;
+      return 0.5 * (1.0 - std::cos(M_PI * t / ramp_time));
+    }
+  };
+} // namespace dem

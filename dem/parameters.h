@@ -1,0 +1,60 @@
+// Plain parameter structs of the DEM core. They hold no deal.II types so that
+// dem/ builds without deal.II headers; their ParameterHandler declarations live
+// in apps/common/parameters_io.cc.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dem
+{
+  enum class PlaneState
+  {
+    plane_stress, ///< sigma_zz = 0 (no transverse confinement)
+    plane_strain  ///< eps_zz = 0 ("rigid" transverse confinement)
+  };
+
+  /// How the face area of a linked pair scales with deformation.
+  /// reference: S = S0 (side values act as nominal tractions; DESIGN.md 3.3).
+  /// current:   S = S0 * J * R / q, which makes the pair forces transmit exactly
+  ///            the element's Eq. 1 stress as a Cauchy stress (virial consistency);
+  ///            see docs/large_strain.md.
+  enum class FaceArea
+  {
+    reference,
+    current
+  };
+
+  struct Material
+  {
+    double density          = 7800.0;  // kg/m^3
+    double youngs_modulus   = 118e9;   // Pa
+    double poisson_ratio    = 0.295;   // -
+    double yield_stress     = 360e6;   // Pa
+    double hardening_modulus = 900e6;  // Pa, linear hardening slope dsigma_y/deps_p
+    /// Optional tabulated hardening curve (eps_p, sigma_y) pairs; if non-empty it
+    /// replaces sigma_y0 + H eps_p (linear interpolation, constant slope beyond the end).
+    std::vector<std::pair<double, double>> hardening_table;
+    bool plasticity = true;
+
+    double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
+    double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
+    double lame_lambda() const { return bulk_modulus() - 2.0 / 3.0 * shear_modulus(); }
+  };
+
+  struct DEMParameters
+  {
+    double element_size = 1e-6;  // d, m (hexagon inscribed diameter, = thickness h_z)
+    PlaneState plane_state = PlaneState::plane_stress;
+    FaceArea face_area = FaceArea::reference;
+    /// Time step as a fraction of d/c_p; ignored if time_step > 0.
+    double time_step_factor = 0.2;
+    /// Prescribed time step in s (0: use time_step_factor). Refused above the bound.
+    double time_step = 0.0;
+    /// Pair damping as a fraction of critical (0: undamped).
+    double damping_ratio = 0.0;
+    /// Plane-stress sigma_zz loop: passes and tolerance (relative to sigma_y).
+    unsigned int plane_stress_passes = 8;
+    double plane_stress_tolerance = 1e-10;
+  };
+} // namespace dem

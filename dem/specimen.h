@@ -1,0 +1,71 @@
+// Uniaxial tension / compression of a rectangular DEM specimen (the material
+// test of issue 2): two platens (the first and last rows) move apart or together
+// at a prescribed velocity that ramps up smoothly; the lateral faces are free.
+// Quantities are measured on the interior of the specimen (the middle half in
+// both directions) so that the softer free faces (~0.3 d each) and the platens do
+// not decide the result.
+#pragma once
+
+#include "parameters.h"
+#include "system.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dem
+{
+  enum class LoadMode
+  {
+    tension,
+    compression
+  };
+
+  struct SpecimenParameters
+  {
+    unsigned int width_elements = 40;   // elements per row (X)
+    unsigned int height_rows = 80;      // rows (Y, loading direction)
+    unsigned int platen_rows = 2;       // rows held by each platen
+    LoadMode mode = LoadMode::tension;
+    double final_strain = 0.04;         // nominal axial strain at the end
+    double strain_rate = 2e4;           // 1/s, after the ramp
+    double ramp_time = 2e-7;            // s, smooth start of the platen velocity
+    unsigned int output_points = 400;   // rows of stress_strain.csv
+  };
+
+  struct SpecimenRow
+  {
+    double time, strain, stress, lateral_strain, eps_p, axial_plastic, szz, seq;
+    double section_nominal, section_true;
+    EnergyReport energy;
+  };
+
+  struct SpecimenSummary
+  {
+    double youngs_modulus = 0, plane_strain_modulus = 0, poisson_ratio = 0,
+           in_plane_poisson_ratio = 0, yield_stress = 0, hardening_modulus = 0,
+           equivalent_hardening_modulus = 0, true_section_hardening_modulus = 0,
+           plastic_lateral_ratio = 0, energy_balance_error = 0, max_work = 0;
+    std::size_t elements = 0, pairs = 0, steps = 0;
+    double wall_s = 0, element_steps_per_s = 0, time_step = 0, stability_bound = 0;
+  };
+
+  struct SpecimenResult
+  {
+    std::vector<SpecimenRow> rows;
+    SpecimenSummary summary;
+  };
+
+  /// Runs the test. progress(fraction, row) is called at every output point.
+  SpecimenResult run_specimen(const Material &mat, const DEMParameters &dem,
+                              const SpecimenParameters &sp,
+                              const std::function<void(double, const SpecimenRow &)> &progress = {});
+
+  /// Fits E, nu, yield (0.2 % offset) and hardening slopes from the rows.
+  void fit_specimen(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps,
+                    SpecimenSummary &s);
+
+  std::string specimen_csv(const std::vector<SpecimenRow> &rows);
+  std::string specimen_summary_json(const SpecimenSummary &s, const Material &mat,
+                                    const DEMParameters &dem, const SpecimenParameters &sp);
+} // namespace dem

@@ -1,0 +1,50 @@
+#include "state.h"
+
+#include <cmath>
+
+namespace dem
+{
+  void Elements::resize(std::size_t n)
+  {
+    gid.resize(n);
+    origin.resize(n);
+    group.resize(n, -1);
+    for (Vec *v : {&x, &y, &vx, &vy, &theta, &omega, &dx, &dy, &dtheta, &fx, &fy, &torque,
+                   &radius, &volume0, &mass, &inv_mass, &inertia, &inv_inertia, &sxx, &syy,
+                   &sxy, &szz, &eps_p, &w_plastic, &ln_j})
+      v->resize(n, 0.0);
+    weight.resize(n, 1.0);
+    full_prev.resize(n, 0);
+  }
+
+  void Pairs::resize(std::size_t n)
+  {
+    i.resize(n);
+    j.resize(n);
+    stage.resize(n, static_cast<std::uint8_t>(PairStage::linked));
+    for (Vec *v : {&k_link, &area0, &q_ij, &q_ji, &s_ij, &s_ji, &t_ij, &t_ji, &w_ij, &w_ji,
+                   &eps_fract, &xref, &yref, &nx, &ny, &r})
+      v->resize(n, 0.0);
+    weight.resize(n, 1.0);
+  }
+
+  std::size_t Pairs::add_linked(std::int32_t a, std::int32_t b, double ra, double rb, double s0,
+                                double rx, double ry)
+  {
+    const std::size_t p = size();
+    resize(p + 1);
+    i[p] = a;
+    j[p] = b;
+    k_link[p] = 1.0;
+    area0[p] = s0;
+    q_ij[p] = ra;
+    q_ji[p] = rb;
+    xref[p] = rx;
+    yref[p] = ry;
+    const double len = std::hypot(rx, ry);
+    r[p] = len;
+    nx[p] = rx / len;
+    ny[p] = ry / len;
+    return p;
+  }
+} // namespace dem

@@ -1,0 +1,79 @@
+// DEM state in structure-of-arrays form (DESIGN.md 3.1, 3.2).
+//
+// Elements: indices [0, n_local) are owned, [n_local, size()) are ghosts (copies
+// of elements owned by another rank; filled by a halo exchange once the DEM is
+// distributed). Every element carries a global id. Pairs refer to local indices.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace dem
+{
+  using Vec = std::vector<double>;
+
+  enum class Origin : std::uint8_t
+  {
+    lower = 0,
+    upper = 1
+  };
+
+  struct Elements
+  {
+    std::size_t n_local = 0;
+    std::size_t size() const { return x.size(); }
+
+    std::vector<std::int64_t> gid;
+    std::vector<std::uint8_t> origin;
+    std::vector<std::int32_t> group; // boundary group (-1: none)
+
+    // kinematics
+    Vec x, y, vx, vy, theta, omega;
+    Vec dx, dy, dtheta;  // displacement increment of the last drift
+    Vec fx, fy, torque;  // total force and torque
+    // geometry and inertia (mass and inertia already scaled by the weight)
+    Vec radius, volume0, mass, inv_mass, inertia, inv_inertia;
+    Vec weight; // handshake weight, 1 outside the overlap zone
+
+    // averaged stress sigma_hat = F^-1 S (Eq. 1 with the fabric correction), sigma_zz
+    Vec sxx, syy, sxy, szz;
+    Vec eps_p;     // equivalent plastic strain
+    Vec w_plastic; // plastic work density, J/m^3
+    Vec ln_j;      // log of the geometric volume (area) ratio
+    std::vector<std::uint8_t> full_prev; // had a full linked neighbourhood last step
+
+    void resize(std::size_t n);
+  };
+
+  enum class PairStage : std::uint8_t
+  {
+    linked = 0,
+    unlinked = 1,
+    welding = 2,
+    breaking = 3
+  };
+
+  struct Pairs
+  {
+    std::size_t size() const { return i.size(); }
+
+    std::vector<std::int32_t> i, j;
+    std::vector<std::uint8_t> stage;
+    Vec k_link;
+    Vec area0;         // S0 of the pair face
+    Vec weight;        // handshake weight at the pair midpoint
+    Vec q_ij, q_ji;    // centre-to-contact distances
+    Vec s_ij, s_ji;    // specific normal forces per side (tension > 0)
+    Vec t_ij, t_ji;    // specific shear forces per side (along t = e_z x n)
+    Vec w_ij, w_ji;    // plastic work of element i in the pair (i(j)) and of j (j(i))
+    Vec eps_fract;     // fracture progress
+    Vec xref, yref;    // reference vector x_j - x_i when the pair became linked
+    Vec nx, ny;        // current unit normal (i -> j)
+    Vec r;             // current distance
+
+    void resize(std::size_t n);
+    /// Appends a linked pair between i and j with reference vector (rx, ry).
+    std::size_t add_linked(std::int32_t a, std::int32_t b, double ra, double rb, double s0,
+                           double rx, double ry);
+  };
+} // namespace dem

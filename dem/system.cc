@@ -1,0 +1,680 @@
+#include "system.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace dem
+{
+  MaterialConstants material_constants(const Material &m, PlaneState ps)
+  {
+    MaterialConstants c{};
+    c.E = m.youngs_modulus;
+    c.nu = m.poisson_ratio;
+    c.G = m.shear_modulus();
+    c.K = m.bulk_modulus();
+    c.lambda = m.lame_lambda();
+    c.D = 1.0 - 2.0 * c.G / (3.0 * c.K);
+    c.c_s = std::sqrt(c.G / m.density);
+    if (ps == PlaneState::plane_strain)
+    {
+      c.lambda_plane = c.lambda;
+      c.target_3sm = 3.0 * c.K;
+      c.dszz_coef = c.lambda;
+      c.c_zz = 1.0;
+    }
+    else
+    {
+      // in-plane law of plane stress: sigma = 2G eps + lambda* tr(eps) I
+      c.lambda_plane = 2.0 * c.G * c.lambda / (c.lambda + 2.0 * c.G);
+      c.target_3sm = 2.0 * (c.lambda_plane + c.G);
+      c.dszz_coef = 0.0;
+      c.c_zz = 0.0;
+    }
+    c.c_p = std::sqrt((c.lambda_plane + 2.0 * c.G) / m.density);
+    return c;
+  }
+
+  namespace
+  {
+    // atan2(s, c) for the small rotation of a pair in one step: series to x^7
+    // (relative error < 1e-17 below |x| = 1e-2), atan2 otherwise.
+    inline double small_angle(double s, double c)
+    {
+      if (c > 0.0 && std::abs(s) < 1e-2 * c)
+      {
+        const double x = s / c, x2 = x * x;
+        return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0))));
+      }
+      return std::atan2(s, c);
+    }
+
+    inline double von_mises(double sxx, double syy, double sxy, double szz)
+    {
+      const double m = (sxx + syy + szz) / 3.0;
+      const double a = sxx - m, b = syy - m, z = szz - m;
+      return std::sqrt(1.5 * (a * a + b * b + z * z + 2.0 * sxy * sxy));
+    }
+  } // namespace
+
+  std::size_t System::add_group(const BoundaryGroup &g)
+  {
+    groups.push_back(g);
+    const std::size_t id = groups.size() - 1;
+    for (std::size_t k : g.members)
+    {
+      if (k >= e.size())
+        throw std::invalid_argument("boundary group '" + g.name + "': member index out of range");
+      e.group[k] = static_cast<std::int32_t>(id);
+    }
+    return id;
+  }
+
+  double System::critical_time_step() const
+  {
+    // Rotational mode: I theta'' + 6 R d c theta' + 6 d G S0 theta = 0 per element
+    // (all elements rotating in phase; DESIGN.md 3.9).
+    double bound = 1e300;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+    {
+      const double r = e.radius[k], d = 2.0 * r;
+      const double s0 = 2.0 * r / std::sqrt(3.0) * prm.element_size;
+      const double inertia = e.inertia[k] / e.weight[k];
+      const double krot = 6.0 * d * mc_.G * s0;
+      const double omega = std::sqrt(krot / inertia);
+      double z = 0.0;
+      if (prm.damping_ratio > 0.0)
+      {
+        const double kpair = 2.0 * mc_.G * s0 / d;
+        const double m = e.mass[k] / e.weight[k];
+        const double c = 2.0 * prm.damping_ratio * std::sqrt(kpair * 0.5 * m);
+        z = 6.0 * r * d * c / (2.0 * std::sqrt(krot * inertia));
+      }
+      bound = std::min(bound, 2.0 / omega * (std::sqrt(1.0 + z * z) - z));
+    }
+    return bound;
+  }
+
+  void System::setup()
+  {
+    const Material &m = material;
+    auto fail = [](const std::string &s) { throw std::invalid_argument(s); };
+    if (!(m.density > 0))
+      fail("Material/Density must be > 0");
+    if (!(m.youngs_modulus > 0))
+      fail("Material/Youngs modulus must be > 0");
+    if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+      fail("Material/Poisson ratio must lie in (-1, 0.5)");
+    if (!(m.yield_stress > 0))
+      fail("Material/Yield stress must be > 0");
+    if (!(prm.element_size > 0))
+      fail("DEM/Element size must be > 0");
+    mc_ = material_constants(m, prm.plane_state);
+    curve_ = HardeningCurve(m);
+
+    const double bound = critical_time_step();
+    if (prm.time_step > 0.0)
+    {
+      if (prm.time_step > bound)
+      {
+        std::ostringstream os;
+        os << "DEM/Time step = " << prm.time_step << " s exceeds the stability bound "
+           << bound << " s (" << bound * mc_.c_p / prm.element_size
+           << " d/c_p: rotational mode, 2 sqrt(I/(6 d G S0))"
+           << (prm.damping_ratio > 0 ? ", lowered by pair damping" : "") << ")";
+        fail(os.str());
+      }
+      dt_ = prm.time_step;
+    }
+    else
+    {
+      if (!(prm.time_step_factor > 0))
+        fail("DEM/Time step factor must be > 0");
+      dt_ = prm.time_step_factor * prm.element_size / mc_.c_p;
+      if (dt_ > bound)
+      {
+        std::ostringstream os;
+        os << "DEM/Time step factor = " << prm.time_step_factor << " gives dt = " << dt_
+           << " s above the stability bound " << bound << " s ("
+           << bound * mc_.c_p / prm.element_size << " d/c_p)";
+        fail(os.str());
+      }
+    }
+
+    const std::size_t n = e.size(), np = p.size();
+    dr_.assign(np, 0.0);
+    du_.assign(np, 0.0);
+    for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &tsxy_, &tszz_, &fx_old_, &fy_old_})
+      v->assign(n, 0.0);
+    nlinked_.assign(n, 0);
+    for (auto &g : groups)
+      if (g.kind == GroupKind::platen)
+      {
+        g.platen_mass = 0.0;
+        for (std::size_t k : g.members)
+          g.platen_mass += e.mass[k];
+      }
+  }
+
+  // ---------------------------------------------------------------- pair passes
+
+  void System::kinematics_pass()
+  {
+    const std::size_t n = e.size();
+    std::fill_n(acc_a_.begin(), n, 0.0);
+    std::fill_n(fab_f_.begin(), n, 0.0);
+    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_})
+      std::fill_n(v->begin(), n, 0.0);
+    std::fill_n(nlinked_.begin(), n, 0);
+    const double two_g = 2.0 * mc_.G;
+    const std::size_t np = p.size();
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      const int a = p.i[k], b = p.j[k];
+      double rx = e.x[b] - e.x[a], ry = e.y[b] - e.y[a];
+      box.minimum_image(rx, ry);
+      const double rn = std::sqrt(rx * rx + ry * ry);
+      const double inv = 1.0 / rn;
+      const double nxn = rx * inv, nyn = ry * inv;
+      const double s = p.nx[k] * nyn - p.ny[k] * nxn;
+      const double c = p.nx[k] * nxn + p.ny[k] * nyn;
+      const double dphi = small_angle(s, c);
+      const double qa = p.q_ij[k], qb = p.q_ji[k], qsum = qa + qb;
+      const double dr = rn - p.r[k];
+      dr_[k] = dr;
+      du_[k] = qsum * dphi - (qa * e.dtheta[a] + qb * e.dtheta[b]);
+      p.nx[k] = nxn;
+      p.ny[k] = nyn;
+      p.r[k] = rn;
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
+      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      const double eps = two_g * dr / qsum;
+      acc_a_[a] += wa * eps;
+      acc_a_[b] += wb * eps;
+      fab_f_[a] += wa;
+      fab_f_[b] += wb;
+      ++nlinked_[a];
+      ++nlinked_[b];
+      const double X = p.xref[k], Y = p.yref[k];
+      const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
+      const double rxx = X * X, rxy = X * Y, ryy = Y * Y;
+      bxx_[a] += bxx, bxy_[a] += bxy, byx_[a] += byx, byy_[a] += byy;
+      bxx_[b] += bxx, bxy_[b] += bxy, byx_[b] += byx, byy_[b] += byy;
+      rxx_[a] += rxx, rxy_[a] += rxy, ryy_[a] += ryy;
+      rxx_[b] += rxx, rxy_[b] += rxy, ryy_[b] += ryy;
+    }
+  }
+
+  // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family):
+  // elements with a full linked neighbourhood take the volume change from the
+  // least-squares deformation gradient against the reference vectors (total form),
+  // so that tr(sigma) + sigma_zz rises by exactly 3 K dln(J); elements with fewer
+  // than 6 linked neighbours use the pair-based (kinematic) closure
+  // A / (3 - D (f + c)), which has an energy potential.
+  void System::volume_closure_pass()
+  {
+    const double D = mc_.D, two_g = 2.0 * mc_.G;
+    const bool no_d = std::abs(D) < 1e-12;
+    const std::size_t n = e.size();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double f = fab_f_[k], A = acc_a_[k];
+      const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
+      const bool full = nlinked_[k] >= 6 && det_r > 0.0;
+      double dsm, dszz;
+      if (full)
+      {
+        const double det_b = bxx_[k] * byy_[k] - bxy_[k] * byx_[k];
+        const double lnj = std::log(det_b / det_r);
+        if (e.full_prev[k])
+        {
+          const double dvol = lnj - e.ln_j[k];
+          dszz = mc_.dszz_coef * dvol;
+          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - A) / (f * D));
+        }
+        else
+        {
+          dsm = A / (3.0 - D * (f + mc_.c_zz));
+          dszz = mc_.c_zz * D * dsm;
+        }
+        e.ln_j[k] = lnj;
+      }
+      else
+      {
+        dsm = A / (3.0 - D * (f + mc_.c_zz));
+        dszz = mc_.c_zz * D * dsm;
+        if (f > 0.0)
+          e.ln_j[k] += 2.0 / f * A / two_g;
+      }
+      e.full_prev[k] = full ? 1 : 0;
+      dsm_[k] = no_d ? 0.0 : dsm;
+      e.szz[k] += dszz;
+    }
+  }
+
+  void System::split_pass()
+  {
+    const std::size_t n = e.size();
+    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_, &fxx_, &fxy_, &fyy_})
+      std::fill_n(v->begin(), n, 0.0);
+    const double two_g = 2.0 * mc_.G, D = mc_.D;
+    const std::size_t np = p.size();
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const int a = p.i[k], b = p.j[k];
+      const double qa = p.q_ij[k], qb = p.q_ji[k];
+      const double inv_den = 1.0 / (two_g * (qa + qb));
+      const double dr = dr_[k], du = du_[k];
+      const double da = D * dsm_[a], db = D * dsm_[b];
+      double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+      // Newton's third law for the new totals (DESIGN.md 3.3)
+      const double de_a = (two_g * dr + qb * (sb - sa + db - da)) * inv_den;
+      const double de_b = (dr - qa * de_a) / qb;
+      const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+      const double dg_b = (du - qa * dg_a) / qb;
+      sa += two_g * de_a + da;
+      sb += two_g * de_b + db;
+      ta += two_g * dg_a;
+      tb += two_g * dg_b;
+      p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
+      p.q_ij[k] = qa * (1.0 + de_a);
+      p.q_ji[k] = qb * (1.0 + de_b);
+      const double nx = p.nx[k], ny = p.ny[k];
+      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
+      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
+      const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
+      const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
+      sxx_[a] += wa * nx * ax, sxy_[a] += wa * nx * ay, syx_[a] += wa * ny * ax, syy_[a] += wa * ny * ay;
+      sxx_[b] += wb * nx * bx, sxy_[b] += wb * nx * by, syx_[b] += wb * ny * bx, syy_[b] += wb * ny * by;
+      const double nn_xx = nx * nx, nn_xy = nx * ny, nn_yy = ny * ny;
+      fxx_[a] += wa * nn_xx, fxy_[a] += wa * nn_xy, fyy_[a] += wa * nn_yy;
+      fxx_[b] += wb * nn_xx, fxy_[b] += wb * nn_xy, fyy_[b] += wb * nn_yy;
+    }
+  }
+
+  // Element stress sigma_hat = F^-1 S (exact for uniform tractions with any fabric)
+  // and the Wilkins radial return (Eq. 3). The correction of each element is kept
+  // as one affine map of its sides, sigma <- a + b sigma, tau <- b tau, which scales
+  // the deviator of sigma_hat by M and keeps the mean stress. Plane stress: an
+  // elastic out-of-plane correction restores sigma_zz = 0 after each return.
+  void System::return_pass()
+  {
+    const MaterialConstants &c = mc_;
+    const double tol = prm.plane_stress_tolerance * material.yield_stress;
+    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
+    const std::size_t n = e.size();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      map_a_[k] = 0.0;
+      map_b_[k] = 1.0;
+      if (nlinked_[k] == 0)
+      {
+        e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
+        tsxx_[k] = tsyy_[k] = tsxy_[k] = 0.0;
+        tszz_[k] = e.szz[k];
+        continue;
+      }
+      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped)
+      const double fa = fxx_[k], fb = fxy_[k], fc = fyy_[k];
+      const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
+      const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
+      double ixx, ixy, iyy;
+      if (l2 > 0.1)
+      {
+        const double det = fa * fc - fb * fb;
+        ixx = fc / det, ixy = -fb / det, iyy = fa / det;
+      }
+      else
+      {
+        // keep only the eigenvector of l1
+        double vx = fb, vy = l1 - fa;
+        if (std::abs(vx) + std::abs(vy) < 1e-14 * (std::abs(l1) + 1e-300))
+          vx = l1 - fc, vy = fb;
+        if (std::abs(vx) + std::abs(vy) < 1e-300)
+          vx = 1.0, vy = 0.0;
+        const double nv = 1.0 / std::hypot(vx, vy);
+        vx *= nv, vy *= nv;
+        const double il = l1 > 0.1 ? 1.0 / l1 : 0.0;
+        ixx = il * vx * vx, ixy = il * vx * vy, iyy = il * vy * vy;
+      }
+      double sxx = ixx * sxx_[k] + ixy * syx_[k];
+      double syy = ixy * sxy_[k] + iyy * syy_[k];
+      double sxy = 0.5 * ((ixx * sxy_[k] + ixy * syy_[k]) + (ixy * sxx_[k] + iyy * syx_[k]));
+      double szz = e.szz[k];
+      tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
+      if (material.plasticity)
+      {
+        double a = 0.0, b = 1.0, ep = e.eps_p[k];
+        for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)
+        {
+          const double seq = von_mises(sxx, syy, sxy, szz);
+          const double sy = curve_.stress(ep);
+          bool yielded = false;
+          if (seq > sy)
+          {
+            // linear hardening: exact; tables: Newton on sigma_eq - 3G dep = sigma_y(ep + dep)
+            double dep = (seq - sy) / (3.0 * c.G + curve_.slope(ep));
+            for (int it = 0; it < 20; ++it)
+            {
+              const double res = seq - 3.0 * c.G * dep - curve_.stress(ep + dep);
+              if (std::abs(res) < 1e-12 * sy)
+                break;
+              dep += res / (3.0 * c.G + curve_.slope(ep + dep));
+            }
+            const double sy1 = curve_.stress(ep + dep);
+            const double M = sy1 / seq;
+            const double sm = (sxx + syy + szz) / 3.0;
+            e.w_plastic[k] += 0.5 * (sy + sy1) * dep;
+            ep += dep;
+            a = sm * (1.0 - M) + M * a;
+            b *= M;
+            sxx = sm + M * (sxx - sm);
+            syy = sm + M * (syy - sm);
+            sxy *= M;
+            szz = sm + M * (szz - sm);
+            yielded = true;
+          }
+          if (!plane_stress || std::abs(szz) <= tol)
+            break;
+          if (!yielded && pass > 0)
+            break;
+          // out-of-plane elastic correction: d eps_zz = -sigma_zz / (lambda + 2G)
+          const double dez = -szz / (c.lambda + 2.0 * c.G);
+          const double add = c.lambda * dez;
+          a += add;
+          sxx += add;
+          syy += add;
+          szz = 0.0;
+        }
+        if (plane_stress)
+          szz = 0.0;
+        e.eps_p[k] = ep;
+        map_a_[k] = a;
+        map_b_[k] = b;
+      }
+      e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
+    }
+  }
+
+  void System::correction_force_pass()
+  {
+    const double G3 = 3.0 * mc_.G;
+    const bool damped = prm.damping_ratio > 0.0;
+    const bool current_area = prm.face_area == FaceArea::current;
+    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
+    const double dt = dt_;
+    const std::size_t np = p.size();
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const int a = p.i[k], b = p.j[k];
+      const double nx = p.nx[k], ny = p.ny[k];
+      double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+      const double ma = map_a_[a], mb = map_b_[a], na = map_a_[b], nb = map_b_[b];
+      if (ma != 0.0 || mb != 1.0)
+      {
+        // side plastic work (DESIGN.md 3.6): local tensor (sigma_ij, tau_ij, t.s.t, s_zz)
+        const double ttt = tsxx_[a] * ny * ny - 2.0 * tsxy_[a] * nx * ny + tsyy_[a] * nx * nx;
+        const double tc = e.sxx[a] * ny * ny - 2.0 * e.sxy[a] * nx * ny + e.syy[a] * nx * nx;
+        const double s1 = ma + mb * sa, t1 = mb * ta;
+        const double dep = (von_mises(sa, ttt, ta, tszz_[a]) - von_mises(s1, tc, t1, e.szz[a])) / G3;
+        p.w_ij[k] += curve_.stress(e.eps_p[a]) * std::max(dep, 0.0);
+        sa = s1, ta = t1;
+      }
+      if (na != 0.0 || nb != 1.0)
+      {
+        const double ttt = tsxx_[b] * ny * ny - 2.0 * tsxy_[b] * nx * ny + tsyy_[b] * nx * nx;
+        const double tc = e.sxx[b] * ny * ny - 2.0 * e.sxy[b] * nx * ny + e.syy[b] * nx * nx;
+        const double s1 = na + nb * sb, t1 = nb * tb;
+        const double dep = (von_mises(sb, ttt, tb, tszz_[b]) - von_mises(s1, tc, t1, e.szz[b])) / G3;
+        p.w_ji[k] += curve_.stress(e.eps_p[b]) * std::max(dep, 0.0);
+        sb = s1, tb = t1;
+      }
+      p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
+
+      double area = p.area0[k] * p.weight[k];
+      if (current_area)
+      {
+        // S = S0 J R / q per side (virial consistency), J the volume ratio
+        double ja = std::exp(e.ln_j[a]), jb = std::exp(e.ln_j[b]);
+        (void)plane_stress;
+        area *= 0.5 * (ja * e.radius[a] / p.q_ij[k] + jb * e.radius[b] / p.q_ji[k]);
+      }
+      const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
+      double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
+      double tq = tau;
+      if (damped)
+      {
+        const double qsum = p.q_ij[k] + p.q_ji[k];
+        const double kp = 2.0 * mc_.G * p.area0[k] / qsum;
+        const double meff = 1.0 / (e.inv_mass[a] + e.inv_mass[b]);
+        const double cd = 2.0 * prm.damping_ratio * std::sqrt(kp * meff) * p.weight[k];
+        const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
+        const double vn = rvx * nx + rvy * ny;
+        const double vt = -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
+        fx += cd * (vn * nx - vt * ny);
+        fy += cd * (vn * ny + vt * nx);
+        tq += cd * vt;
+        energy.damping += cd * (vn * vn + vt * vt) * dt;
+      }
+      e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
+      e.torque[a] += p.q_ij[k] * tq;
+      e.torque[b] += p.q_ji[k] * tq;
+    }
+  }
+
+  void System::compute_forces()
+  {
+    const std::size_t n = e.size();
+    std::fill_n(e.fx.begin(), n, 0.0);
+    std::fill_n(e.fy.begin(), n, 0.0);
+    std::fill_n(e.torque.begin(), n, 0.0);
+    kinematics_pass();
+    volume_closure_pass();
+    split_pass();
+    // plastic work density is accumulated in the return; add its volume integral
+    double wp_before = 0.0;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+      wp_before += e.w_plastic[k] * e.volume0[k];
+    return_pass();
+    double wp_after = 0.0;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+      wp_after += e.w_plastic[k] * e.volume0[k];
+    energy.plastic += wp_after - wp_before;
+    correction_force_pass();
+    for (auto &g : groups)
+    {
+      g.reaction_x = g.reaction_y = 0.0;
+      for (std::size_t k : g.members)
+        g.reaction_x += e.fx[k], g.reaction_y += e.fy[k];
+      if (g.kind == GroupKind::force)
+      {
+        const double r = g.ramp(time);
+        for (std::size_t k : g.members)
+          e.fx[k] += r * g.fx, e.fy[k] += r * g.fy;
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- integrator
+
+  void System::half_kick(double h)
+  {
+    for (std::size_t k = 0; k < e.n_local; ++k)
+    {
+      e.vx[k] += h * e.fx[k] * e.inv_mass[k];
+      e.vy[k] += h * e.fy[k] * e.inv_mass[k];
+      e.omega[k] += h * e.torque[k] * e.inv_inertia[k];
+    }
+    for (auto &g : groups)
+      if (g.kind == GroupKind::platen)
+      {
+        const double total = g.reaction_y + g.ramp(time) * g.fy_total;
+        g.platen_vy += h * total / g.platen_mass;
+      }
+  }
+
+  void System::apply_boundary_velocities(double t)
+  {
+    for (auto &g : groups)
+    {
+      if (g.kind == GroupKind::force)
+        continue;
+      const double r = g.ramp(t);
+      for (std::size_t k : g.members)
+      {
+        if (g.kind == GroupKind::platen)
+        {
+          e.vx[k] = 0.0;
+          e.vy[k] = g.platen_vy;
+          e.omega[k] = 0.0;
+          continue;
+        }
+        if (g.fix_x)
+          e.vx[k] = r * g.vx;
+        if (g.fix_y)
+          e.vy[k] = r * g.vy;
+        if (g.fix_rotation)
+          e.omega[k] = 0.0;
+      }
+    }
+  }
+
+  void System::drift()
+  {
+    const double h = dt_;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+    {
+      e.dx[k] = h * e.vx[k];
+      e.dy[k] = h * e.vy[k];
+      e.dtheta[k] = h * e.omega[k];
+      e.x[k] += e.dx[k];
+      e.y[k] += e.dy[k];
+      e.theta[k] += e.dtheta[k];
+      box.wrap(e.x[k], e.y[k]);
+    }
+  }
+
+  void System::step()
+  {
+    const double h = dt_;
+    // kinetic energy of constrained dofs (their change is work of the boundary)
+    auto constrained_ke = [this]() {
+      double ke = 0.0;
+      for (const auto &g : groups)
+        if (g.kind != GroupKind::force)
+          for (std::size_t k : g.members)
+          {
+            const bool fx = g.kind == GroupKind::platen || g.fix_x;
+            const bool fy = g.kind == GroupKind::platen || g.fix_y;
+            const bool fr = g.kind == GroupKind::platen || g.fix_rotation;
+            ke += 0.5 * e.mass[k] * ((fx ? e.vx[k] * e.vx[k] : 0.0) + (fy ? e.vy[k] * e.vy[k] : 0.0)) +
+                  (fr ? 0.5 * e.inertia[k] * e.omega[k] * e.omega[k] : 0.0);
+          }
+      return ke;
+    };
+    // work of boundary groups over the drift, half with old forces, half with new
+    auto boundary_work = [this]() {
+      double w = 0.0;
+      for (const auto &g : groups)
+        for (std::size_t k : g.members)
+        {
+          if (g.kind == GroupKind::force)
+          {
+            const double r = g.ramp(time);
+            w += 0.5 * r * (g.fx * e.dx[k] + g.fy * e.dy[k]);
+            continue;
+          }
+          const bool fx = g.kind == GroupKind::platen || g.fix_x;
+          const bool fy = g.kind == GroupKind::platen || g.fix_y;
+          if (fx)
+            w -= 0.5 * e.fx[k] * e.dx[k];
+          if (fy)
+            w -= 0.5 * e.fy[k] * e.dy[k];
+        }
+      return w;
+    };
+    const double ke0 = constrained_ke();
+    half_kick(0.5 * h);
+    apply_boundary_velocities(time + 0.5 * h);
+    drift();
+    // platen: external force does work on the platen's y motion
+    for (auto &g : groups)
+      if (g.kind == GroupKind::platen)
+        for (std::size_t k : g.members)
+          energy.external += 0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
+    energy.external += boundary_work();
+    time += h;
+    compute_forces();
+    energy.external += boundary_work();
+    for (auto &g : groups)
+      if (g.kind == GroupKind::platen)
+        for (std::size_t k : g.members)
+          energy.external += 0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
+    half_kick(0.5 * h);
+    apply_boundary_velocities(time);
+    energy.external += constrained_ke() - ke0;
+    ++step_count;
+  }
+
+  // ---------------------------------------------------------------- energies
+
+  double System::kinetic_energy() const
+  {
+    double ke = 0.0;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+      ke += 0.5 * e.mass[k] * (e.vx[k] * e.vx[k] + e.vy[k] * e.vy[k]) +
+            0.5 * e.inertia[k] * e.omega[k] * e.omega[k];
+    return ke;
+  }
+
+  // Elastic energy as a state function of the side values: the side springs carry
+  // ((sigma_ij - P)^2 + tau_ij^2) / 4G per unit of weighted volume, the element its
+  // out-of-plane and volumetric parts, P = (lambda/K) sigma_m; exact for uniform
+  // states (3-D complementary energy s:s/4G + sigma_m^2/2K).
+  double System::elastic_energy() const
+  {
+    const MaterialConstants &c = mc_;
+    Vec side(e.size(), 0.0);
+    for (std::size_t k = 0; k < p.size(); ++k)
+    {
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const int a = p.i[k], b = p.j[k];
+      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
+      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      const double sma = (e.sxx[a] + e.syy[a] + e.szz[a]) / 3.0 * c.lambda / c.K;
+      const double smb = (e.sxx[b] + e.syy[b] + e.szz[b]) / 3.0 * c.lambda / c.K;
+      side[a] += wa * ((p.s_ij[k] - sma) * (p.s_ij[k] - sma) + p.t_ij[k] * p.t_ij[k]);
+      side[b] += wb * ((p.s_ji[k] - smb) * (p.s_ji[k] - smb) + p.t_ji[k] * p.t_ji[k]);
+    }
+    double u = 0.0;
+    for (std::size_t k = 0; k < e.n_local; ++k)
+    {
+      const double sm = (e.sxx[k] + e.syy[k] + e.szz[k]) / 3.0;
+      const double P = c.lambda / c.K * sm;
+      const double dz = e.szz[k] - P;
+      u += e.volume0[k] * ((side[k] + dz * dz) / (4.0 * c.G) + c.lambda * sm * sm / (2.0 * c.K * c.K));
+    }
+    return u;
+  }
+
+  EnergyReport System::energy_report() const
+  {
+    EnergyReport r;
+    r.kinetic = kinetic_energy();
+    r.elastic = elastic_energy();
+    r.plastic = energy.plastic;
+    r.damping = energy.damping;
+    r.external = energy.external;
+    return r;
+  }
+} // namespace dem

@@ -1,0 +1,113 @@
+// The DEM system: state, material constants, boundary groups, and the one
+// function that orders the stages of a time step (DESIGN.md 3.5):
+//   half kick -> drift (boundary kinematics) -> pair kinematics -> element volume
+//   closure -> pair split (Eq. 2) -> element stress (Eq. 1) and return (Eq. 3)
+//   -> pair correction, forces -> half kick -> energy counters.
+#pragma once
+
+#include "boundary.h"
+#include "box.h"
+#include "hardening.h"
+#include "packing.h"
+#include "parameters.h"
+#include "state.h"
+
+#include <string>
+#include <vector>
+
+namespace dem
+{
+  /// Energy counters in J (DESIGN.md 3.9). Elastic and kinetic are state
+  /// functions evaluated on demand; the others accumulate.
+  struct EnergyCounters
+  {
+    double plastic = 0.0;  // dissipated by plastic flow
+    double damping = 0.0;  // dissipated by pair damping
+    double external = 0.0; // work done on the system by boundary groups
+  };
+
+  struct EnergyReport
+  {
+    double kinetic = 0, elastic = 0, plastic = 0, damping = 0, external = 0;
+    double balance() const { return kinetic + elastic + plastic + damping - external; }
+  };
+
+  /// Constants of one material in the pair law and the return.
+  struct MaterialConstants
+  {
+    double G, K, lambda, D, E, nu;
+    double lambda_plane;  // lambda of the in-plane law (plane stress: 2 G lambda / (lambda + 2G))
+    double target_3sm;    // 3 d(sigma_m)/d(eps_vol) of the volumetric target
+    double dszz_coef;     // d(sigma_zz)/d(eps_vol) (plane strain lambda, plane stress 0)
+    double c_zz;          // 1 in plane strain (sigma_zz acts as a zero-strain side), else 0
+    double c_p;           // P-wave speed of the in-plane continuum law
+    double c_s;
+  };
+
+  MaterialConstants material_constants(const Material &m, PlaneState ps);
+
+  class System
+  {
+  public:
+    Box box;
+    Elements e;
+    Pairs p;
+    Material material;
+    DEMParameters prm;
+    std::vector<BoundaryGroup> groups;
+    EnergyCounters energy;
+    double time = 0.0;
+    std::size_t step_count = 0;
+
+    /// Call after elements, pairs and groups are set: checks input, computes the
+    /// constants and the time step, sizes the scratch arrays. Throws
+    /// std::invalid_argument with a message naming the parameter on bad input.
+    void setup();
+
+    double dt() const { return dt_; }
+    /// Rotational-mode stability bound 2 sqrt(I / (6 d G S0)) (DESIGN.md 3.9), lowered
+    /// by pair damping as (sqrt(1 + z^2) - z).
+    double critical_time_step() const;
+    const MaterialConstants &constants() const { return mc_; }
+    const HardeningCurve &hardening() const { return curve_; }
+
+    /// One velocity-Verlet step.
+    void step();
+    /// Recomputes forces and stresses for the current positions without moving
+    /// (uses the displacement increments stored in e.dx, e.dy, e.dtheta).
+    void compute_forces();
+
+    /// Assigns a group to its members (sets e.group) and returns its index.
+    std::size_t add_group(const BoundaryGroup &g);
+
+    EnergyReport energy_report() const;
+    double kinetic_energy() const;
+    double elastic_energy() const;
+    /// Number of linked pairs of element k (from the last force computation).
+    int linked_neighbours(std::size_t k) const { return nlinked_[k]; }
+
+  private:
+    void kinematics_pass();
+    void volume_closure_pass();
+    void split_pass();
+    void return_pass();
+    void correction_force_pass();
+    void apply_boundary_velocities(double t);
+    void half_kick(double h);
+    void drift();
+
+    MaterialConstants mc_{};
+    HardeningCurve curve_;
+    double dt_ = 0.0;
+
+    // scratch per pair
+    Vec dr_, du_;
+    // scratch per element
+    Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
+    Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_;
+    Vec dsm_, map_a_, map_b_;
+    Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
+    std::vector<int> nlinked_;
+    Vec fx_old_, fy_old_;
+  };
+} // namespace dem
