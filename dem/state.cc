@@ -11,7 +11,7 @@ namespace dem
     group.resize(n, -1);
     for (Vec *v : {&x, &y, &vx, &vy, &theta, &omega, &dx, &dy, &dtheta, &fx, &fy, &torque,
                    &radius, &volume0, &mass, &inv_mass, &inertia, &inv_inertia, &sxx, &syy,
-                   &sxy, &szz, &eps_p, &w_plastic, &ln_j})
+                   &sxy, &szz, &eps_p, &w_plastic, &ln_j, &eps_zz_p})
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
     full_prev.resize(n, 0);

@@ -39,7 +39,8 @@ namespace dem
     Vec sxx, syy, sxy, szz;
     Vec eps_p;     // equivalent plastic strain
     Vec w_plastic; // plastic work density, J/m^3
-    Vec ln_j;      // log of the geometric volume (area) ratio
+    Vec ln_j;      // log of the geometric in-plane area ratio
+    Vec eps_zz_p;  // out-of-plane plastic strain (thickness change in plane stress)
     std::vector<std::uint8_t> full_prev; // had a full linked neighbourhood last step
 
     void resize(std::size_t n);

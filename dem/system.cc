@@ -142,10 +142,10 @@ namespace dem
     }
 
     const std::size_t n = e.size(), np = p.size();
-    dr_.assign(np, 0.0);
-    du_.assign(np, 0.0);
+    for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
+      v->assign(np, 0.0);
     for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
@@ -165,7 +165,8 @@ namespace dem
     const std::size_t n = e.size();
     std::fill_n(acc_a_.begin(), n, 0.0);
     std::fill_n(fab_f_.begin(), n, 0.0);
-    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_})
+    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_, &syx_, &syy_,
+                   &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_})
       std::fill_n(v->begin(), n, 0.0);
     std::fill_n(nlinked_.begin(), n, 0);
     const double two_g = 2.0 * mc_.G;
@@ -193,6 +194,26 @@ namespace dem
       const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
       const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
       const double eps = two_g * dr / qsum;
+      // the split without the D terms, and the trial Eq. 1 tensor it gives
+      {
+        const double inv_den = 1.0 / (two_g * qsum);
+        const double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+        const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
+        const double de_b = (dr - qa * de_a) / qb;
+        const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
+        const double dg_b = (du_[k] - qa * dg_a) / qb;
+        de0_[k] = de_a;
+        dg0_[k] = dg_a;
+        const double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
+        const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
+        const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
+        const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
+        sxx_[a] += wa * nxn * ax, sxy_[a] += wa * nxn * ay, syx_[a] += wa * nyn * ax, syy_[a] += wa * nyn * ay;
+        sxx_[b] += wb * nxn * bx, sxy_[b] += wb * nxn * by, syx_[b] += wb * nyn * bx, syy_[b] += wb * nyn * by;
+        const double nn_xx = nxn * nxn, nn_xy = nxn * nyn, nn_yy = nyn * nyn;
+        fxx_[a] += wa * nn_xx, fxy_[a] += wa * nn_xy, fyy_[a] += wa * nn_yy;
+        fxx_[b] += wb * nn_xx, fxy_[b] += wb * nn_xy, fyy_[b] += wb * nn_yy;
+      }
       acc_a_[a] += wa * eps;
       acc_a_[b] += wb * eps;
       fab_f_[a] += wa;
@@ -202,6 +223,9 @@ namespace dem
       const double X = p.xref[k], Y = p.yref[k];
       const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
       const double rxx = X * X, rxy = X * Y, ryy = Y * Y;
+      const double il2 = 1.0 / (rxx + ryy);
+      gxx_[a] += wa * rxx * il2, gxy_[a] += wa * rxy * il2, gyy_[a] += wa * ryy * il2;
+      gxx_[b] += wb * rxx * il2, gxy_[b] += wb * rxy * il2, gyy_[b] += wb * ryy * il2;
       bxx_[a] += bxx, bxy_[a] += bxy, byx_[a] += byx, byy_[a] += byy;
       bxx_[b] += bxx, bxy_[b] += bxy, byx_[b] += byx, byy_[b] += byy;
       rxx_[a] += rxx, rxy_[a] += rxy, ryy_[a] += ryy;
@@ -232,9 +256,18 @@ namespace dem
         const double lnj = std::log(det_b / det_r);
         if (e.full_prev[k])
         {
+          // trace of the trial sigma_hat = F^-1 S0 (new normals, no D terms) against
+          // the trace the last step left; the D terms add exactly 2 D dsm to it
+          // sigma_hat = G^-1 S with G the reference fabric (= I for a full hexagonal
+          // neighbourhood); the D terms add D dsm tr(G^-1 F) to its trace
+          const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+          const double det = ga * gc - gb * gb;
+          const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
+          const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
+          const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
           const double dvol = lnj - e.ln_j[k];
           dszz = mc_.dszz_coef * dvol;
-          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - A) / (f * D));
+          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
         }
         else
         {
@@ -259,7 +292,7 @@ namespace dem
   void System::split_pass()
   {
     const std::size_t n = e.size();
-    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_, &fxx_, &fxy_, &fyy_})
+    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_})
       std::fill_n(v->begin(), n, 0.0);
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     const std::size_t np = p.size();
@@ -274,9 +307,9 @@ namespace dem
       const double da = D * dsm_[a], db = D * dsm_[b];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
       // Newton's third law for the new totals (DESIGN.md 3.3)
-      const double de_a = (two_g * dr + qb * (sb - sa + db - da)) * inv_den;
+      const double de_a = de0_[k] + qb * (db - da) * inv_den;
       const double de_b = (dr - qa * de_a) / qb;
-      const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+      const double dg_a = dg0_[k];
       const double dg_b = (du - qa * dg_a) / qb;
       sa += two_g * de_a + da;
       sb += two_g * de_b + db;
@@ -293,9 +326,6 @@ namespace dem
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
       sxx_[a] += wa * nx * ax, sxy_[a] += wa * nx * ay, syx_[a] += wa * ny * ax, syy_[a] += wa * ny * ay;
       sxx_[b] += wb * nx * bx, sxy_[b] += wb * nx * by, syx_[b] += wb * ny * bx, syy_[b] += wb * ny * by;
-      const double nn_xx = nx * nx, nn_xy = nx * ny, nn_yy = ny * ny;
-      fxx_[a] += wa * nn_xx, fxy_[a] += wa * nn_xy, fyy_[a] += wa * nn_yy;
-      fxx_[b] += wb * nn_xx, fxy_[b] += wb * nn_xy, fyy_[b] += wb * nn_yy;
     }
   }
 
@@ -322,7 +352,7 @@ namespace dem
         continue;
       }
       // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped)
-      const double fa = fxx_[k], fb = fxy_[k], fc = fyy_[k];
+      const double fa = gxx_[k], fb = gxy_[k], fc = gyy_[k];
       const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
       const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
       double ixx, ixy, iyy;
@@ -349,6 +379,11 @@ namespace dem
       double sxy = 0.5 * ((ixx * sxy_[k] + ixy * syy_[k]) + (ixy * sxx_[k] + iyy * syx_[k]));
       double szz = e.szz[k];
       tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
+      // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
+      // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
+      const double pxx = ixx * fxx_[k] + ixy * fxy_[k];
+      const double pyy = ixy * fxy_[k] + iyy * fyy_[k];
+      const double pxy = 0.5 * ((ixx * fxy_[k] + ixy * fyy_[k]) + (ixy * fxx_[k] + iyy * fxy_[k]));
       if (material.plasticity)
       {
         double a = 0.0, b = 1.0, ep = e.eps_p[k];
@@ -372,12 +407,14 @@ namespace dem
             const double M = sy1 / seq;
             const double sm = (sxx + syy + szz) / 3.0;
             e.w_plastic[k] += 0.5 * (sy + sy1) * dep;
+            e.eps_zz_p[k] += dep * 1.5 * (szz - sm) / seq;
             ep += dep;
-            a = sm * (1.0 - M) + M * a;
+            const double shift = sm * (1.0 - M);
+            a = shift + M * a;
             b *= M;
-            sxx = sm + M * (sxx - sm);
-            syy = sm + M * (syy - sm);
-            sxy *= M;
+            sxx = shift * pxx + M * sxx;
+            syy = shift * pyy + M * syy;
+            sxy = shift * pxy + M * sxy;
             szz = sm + M * (szz - sm);
             yielded = true;
           }
@@ -389,8 +426,9 @@ namespace dem
           const double dez = -szz / (c.lambda + 2.0 * c.G);
           const double add = c.lambda * dez;
           a += add;
-          sxx += add;
-          syy += add;
+          sxx += add * pxx;
+          syy += add * pyy;
+          sxy += add * pxy;
           szz = 0.0;
         }
         if (plane_stress)
@@ -443,9 +481,16 @@ namespace dem
       double area = p.area0[k] * p.weight[k];
       if (current_area)
       {
-        // S = S0 J R / q per side (virial consistency), J the volume ratio
-        double ja = std::exp(e.ln_j[a]), jb = std::exp(e.ln_j[b]);
-        (void)plane_stress;
+        // S = S0 J R / q per side (virial consistency), J the volume ratio; in plane
+        // stress J includes the thickness change (plastic + elastic eps_zz)
+        double la = e.ln_j[a], lb = e.ln_j[b];
+        if (plane_stress)
+        {
+          const double cz = -mc_.nu / mc_.E;
+          la += e.eps_zz_p[a] + cz * (e.sxx[a] + e.syy[a]);
+          lb += e.eps_zz_p[b] + cz * (e.sxx[b] + e.syy[b]);
+        }
+        const double ja = std::exp(la), jb = std::exp(lb);
         area *= 0.5 * (ja * e.radius[a] / p.q_ij[k] + jb * e.radius[b] / p.q_ji[k]);
       }
       const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;

@@ -101,10 +101,10 @@ namespace dem
     double dt_ = 0.0;
 
     // scratch per pair
-    Vec dr_, du_;
+    Vec dr_, du_, de0_, dg0_;
     // scratch per element
     Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
-    Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_;
+    Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
     Vec dsm_, map_a_, map_b_;
     Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
     std::vector<int> nlinked_;
