@@ -46,7 +46,7 @@ namespace dem
   {
     double element_size = 1e-6;  // d, m (hexagon inscribed diameter, = thickness h_z)
     PlaneState plane_state = PlaneState::plane_stress;
-    FaceArea face_area = FaceArea::reference;
+    FaceArea face_area = FaceArea::current;
     /// Time step as a fraction of d/c_p; ignored if time_step > 0.
     double time_step_factor = 0.2;
     /// Prescribed time step in s (0: use time_step_factor). Refused above the bound.

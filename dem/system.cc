@@ -170,6 +170,7 @@ namespace dem
       std::fill_n(v->begin(), n, 0.0);
     std::fill_n(nlinked_.begin(), n, 0);
     const double two_g = 2.0 * mc_.G;
+    const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
     for (std::size_t k = 0; k < np; ++k)
     {
@@ -194,22 +195,26 @@ namespace dem
       const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
       const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
       const double eps = two_g * dr / qsum;
-      // the split without the D terms, and the trial Eq. 1 tensor it gives
+      // the split without the D terms (the D terms are added in split_pass), and
+      // the current fabric F
       {
         const double inv_den = 1.0 / (two_g * qsum);
         const double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
         const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
-        const double de_b = (dr - qa * de_a) / qb;
         const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
-        const double dg_b = (du_[k] - qa * dg_a) / qb;
         de0_[k] = de_a;
+        if (trace_closure)
+        {
+          const double de_b = (dr - qa * de_a) / qb;
+          const double dg_b = (du_[k] - qa * dg_a) / qb;
+          const double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
+          const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
+          const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
+          const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
+          sxx_[a] += wa * nxn * ax, sxy_[a] += wa * nxn * ay, syx_[a] += wa * nyn * ax, syy_[a] += wa * nyn * ay;
+          sxx_[b] += wb * nxn * bx, sxy_[b] += wb * nxn * by, syx_[b] += wb * nyn * bx, syy_[b] += wb * nyn * by;
+        }
         dg0_[k] = dg_a;
-        const double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
-        const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
-        const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
-        const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
-        sxx_[a] += wa * nxn * ax, sxy_[a] += wa * nxn * ay, syx_[a] += wa * nyn * ax, syy_[a] += wa * nyn * ay;
-        sxx_[b] += wb * nxn * bx, sxy_[b] += wb * nxn * by, syx_[b] += wb * nyn * bx, syy_[b] += wb * nyn * by;
         const double nn_xx = nxn * nxn, nn_xy = nxn * nyn, nn_yy = nyn * nyn;
         fxx_[a] += wa * nn_xx, fxy_[a] += wa * nn_xy, fyy_[a] += wa * nn_yy;
         fxx_[b] += wb * nn_xx, fxy_[b] += wb * nn_xy, fyy_[b] += wb * nn_yy;
@@ -256,18 +261,32 @@ namespace dem
         const double lnj = std::log(det_b / det_r);
         if (e.full_prev[k])
         {
-          // trace of the trial sigma_hat = F^-1 S0 (new normals, no D terms) against
-          // the trace the last step left; the D terms add exactly 2 D dsm to it
-          // sigma_hat = G^-1 S with G the reference fabric (= I for a full hexagonal
-          // neighbourhood); the D terms add D dsm tr(G^-1 F) to its trace
-          const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
-          const double det = ga * gc - gb * gb;
-          const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
-          const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
-          const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
           const double dvol = lnj - e.ln_j[k];
           dszz = mc_.dszz_coef * dvol;
-          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
+          if (prm.plane_state == PlaneState::plane_strain)
+          {
+            // Trace closure: the trace of the trial sigma_hat = G^-1 S0 (new normals,
+            // no D terms; G the reference fabric) against the trace the last step
+            // left; the D terms add D dsm tr(G^-1 F). Consistent with the return,
+            // which keeps tr(sigma_hat) + sigma_zz: isochoric shear to gamma = 0.5
+            // keeps |sigma_m| < 1 % sigma_y (the kinematic form below: 40 %).
+            const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+            const double det = ga * gc - gb * gb;
+            const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
+            const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
+            const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
+            dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
+          }
+          else
+          {
+            // Kinematic form: A is the trace the pair kinematics add (G = I for a
+            // full neighbourhood, so tr(sigma_hat) = sum_j w_ij sigma_ij), f D dsm
+            // what the D terms add. In plane stress the trace closure above would
+            // also cancel the Newton's-third-law repair of the side mismatch that
+            // the sigma_zz = 0 correction leaves, and ratchets (hardening 290
+            // instead of 900 MPa in tension); this form passes tension and shear.
+            dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - A) / (f * D));
+          }
         }
         else
         {
@@ -384,6 +403,7 @@ namespace dem
       const double pxx = ixx * fxx_[k] + ixy * fxy_[k];
       const double pyy = ixy * fxy_[k] + iyy * fyy_[k];
       const double pxy = 0.5 * ((ixx * fxy_[k] + ixy * fyy_[k]) + (ixy * fxx_[k] + iyy * fxy_[k]));
+      const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
       if (material.plasticity)
       {
         double a = 0.0, b = 1.0, ep = e.eps_p[k];
@@ -412,9 +432,9 @@ namespace dem
             const double shift = sm * (1.0 - M);
             a = shift + M * a;
             b *= M;
-            sxx = shift * pxx + M * sxx;
-            syy = shift * pyy + M * syy;
-            sxy = shift * pxy + M * sxy;
+            sxx = shift * Pxx + M * sxx;
+            syy = shift * Pyy + M * syy;
+            sxy = shift * Pxy + M * sxy;
             szz = sm + M * (szz - sm);
             yielded = true;
           }
@@ -426,9 +446,9 @@ namespace dem
           const double dez = -szz / (c.lambda + 2.0 * c.G);
           const double add = c.lambda * dez;
           a += add;
-          sxx += add * pxx;
-          syy += add * pyy;
-          sxy += add * pxy;
+          sxx += add * Pxx;
+          syy += add * Pyy;
+          sxy += add * Pxy;
           szz = 0.0;
         }
         if (plane_stress)

@@ -1,0 +1,291 @@
+#include "apps/common/parameters_io.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace app
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    /// Enters a subsection and leaves it again on scope exit (also on throw), so
+    /// that a failed parse does not leave the handler inside the subsection.
+    class Subsection
+    {
+    public:
+      Subsection(ParameterHandler &prm, const std::string &name) : prm_(prm)
+      {
+        prm_.enter_subsection(name);
+      }
+      ~Subsection() { prm_.leave_subsection(); }
+      Subsection(const Subsection &) = delete;
+      Subsection &operator=(const Subsection &) = delete;
+
+    private:
+      ParameterHandler &prm_;
+    };
+
+    /// Shortest decimal text that reads back as exactly v (7800, 1.18e+11, 0.295):
+    /// the defaults shown by --print-parameters are the struct defaults.
+    std::string num(double v)
+    {
+      char buf[64];
+      const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+      return std::string(buf, r.ptr);
+    }
+
+    std::string num(unsigned int v) { return std::to_string(v); }
+
+    [[noreturn]] void fail(const std::string &msg) { throw std::invalid_argument(msg); }
+
+    /// Strict bounds that a closed Patterns::Double range cannot express.
+    double positive(ParameterHandler &prm, const std::string &section, const std::string &name,
+                    const std::string &unit)
+    {
+      const double v = prm.get_double(name);
+      if (!(v > 0.0))
+      {
+        std::ostringstream os;
+        os << section << "/" << name << " = " << prm.get(name) << (unit.empty() ? "" : " ")
+           << unit << " is invalid: it must be > 0";
+        fail(os.str());
+      }
+      return v;
+    }
+
+    unsigned int get_unsigned(ParameterHandler &prm, const std::string &name)
+    {
+      // The Integer patterns have lower bounds >= 1, so the value is positive.
+      return static_cast<unsigned int>(prm.get_integer(name));
+    }
+
+    std::string trim(const std::string &s)
+    {
+      const auto b = s.find_first_not_of(" \t\r\n");
+      if (b == std::string::npos)
+        return "";
+      const auto e = s.find_last_not_of(" \t\r\n");
+      return s.substr(b, e - b + 1);
+    }
+
+    /// Strict text -> double: the whole (trimmed) text must be one finite number.
+    bool to_double(const std::string &text, double &out)
+    {
+      const std::string t = trim(text);
+      if (t.empty())
+        return false;
+      errno = 0;
+      char *end = nullptr;
+      out = std::strtod(t.c_str(), &end);
+      return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
+    }
+
+    const char *plane_state_name(dem::PlaneState s)
+    {
+      return s == dem::PlaneState::plane_strain ? "plane strain" : "plane stress";
+    }
+    const char *face_area_name(dem::FaceArea a)
+    {
+      return a == dem::FaceArea::current ? "current" : "reference";
+    }
+    const char *load_name(dem::LoadMode m)
+    {
+      return m == dem::LoadMode::compression ? "compression" : "tension";
+    }
+  } // namespace
+
+  // ----------------------------------------------------------------- Material
+  std::vector<std::pair<double, double>> parse_hardening_table(const std::string &text)
+  {
+    std::vector<std::pair<double, double>> table;
+    if (trim(text).empty())
+      return table;
+    std::istringstream is(text);
+    std::string item;
+    while (std::getline(is, item, ','))
+    {
+      const std::string point = trim(item);
+      const auto colon = point.find(':');
+      double eps = 0, sigma = 0;
+      if (point.empty() || colon == std::string::npos ||
+          point.find(':', colon + 1) != std::string::npos ||
+          !to_double(point.substr(0, colon), eps) || !to_double(point.substr(colon + 1), sigma))
+        fail("Material/Hardening table: malformed point \"" + point +
+             "\" in \"" + text + "\" (expected a comma-separated list of eps_p:sigma_y "
+             "pairs, e.g. \"0:360e6, 0.1:450e6\", or an empty string)");
+      if (eps < 0.0 || sigma <= 0.0)
+        fail("Material/Hardening table: point \"" + point +
+             "\" is invalid (need eps_p >= 0 and sigma_y > 0 Pa)");
+      table.emplace_back(eps, sigma);
+    }
+    // A trailing comma ("0:1e8,") leaves no empty item for getline: reject it too.
+    if (trim(text).back() == ',')
+      fail("Material/Hardening table: trailing ',' in \"" + text + "\"");
+    return table;
+  }
+
+  void declare_material(ParameterHandler &prm)
+  {
+    const dem::Material d;
+    Subsection s(prm, "Material");
+    prm.declare_entry("Density", num(d.density), Patterns::Double(0),
+                      "Mass density rho in kg/m^3 (> 0).");
+    prm.declare_entry("Youngs modulus", num(d.youngs_modulus), Patterns::Double(0),
+                      "Young's modulus E in Pa (> 0).");
+    prm.declare_entry("Poisson ratio", num(d.poisson_ratio), Patterns::Double(-1, 0.5),
+                      "Poisson ratio nu, dimensionless, -1 < nu < 0.5 (both bounds excluded).");
+    prm.declare_entry("Yield stress", num(d.yield_stress), Patterns::Double(0),
+                      "Initial uniaxial yield stress sigma_y0 in Pa (> 0).");
+    prm.declare_entry("Hardening modulus", num(d.hardening_modulus), Patterns::Double(0),
+                      "Linear hardening slope H = dsigma_y/deps_p in Pa (>= 0); unused if a "
+                      "Hardening table is given.");
+    prm.declare_entry("Hardening table", "",
+                      Patterns::List(Patterns::Tuple(":", Patterns::Double(0), Patterns::Double(0)),
+                                     0, 1000, ","),
+                      "Tabulated hardening curve as eps_p:sigma_y pairs (plastic strain, "
+                      "dimensionless : yield stress in Pa), e.g. \"0:360e6, 0.1:450e6\"; first "
+                      "eps_p = 0, increasing; empty = use Yield stress + Hardening modulus.");
+    prm.declare_entry("Plasticity", d.plasticity ? "true" : "false", Patterns::Bool(),
+                      "true: elastoplastic (von Mises with hardening); false: purely elastic.");
+  }
+
+  dem::Material parse_material(ParameterHandler &prm)
+  {
+    dem::Material m;
+    Subsection s(prm, "Material");
+    m.density = positive(prm, "Material", "Density", "kg/m^3");
+    m.youngs_modulus = positive(prm, "Material", "Youngs modulus", "Pa");
+    m.poisson_ratio = prm.get_double("Poisson ratio");
+    if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+      fail("Material/Poisson ratio = " + prm.get("Poisson ratio") +
+           " is invalid: it must satisfy -1 < nu < 0.5 (nu = 0.5 is incompressible, "
+           "nu = -1 has an infinite shear modulus)");
+    m.yield_stress = positive(prm, "Material", "Yield stress", "Pa");
+    m.hardening_modulus = prm.get_double("Hardening modulus");
+    m.hardening_table = parse_hardening_table(prm.get("Hardening table"));
+    m.plasticity = prm.get_bool("Plasticity");
+    return m;
+  }
+
+  // ---------------------------------------------------------------------- DEM
+  void declare_dem(ParameterHandler &prm)
+  {
+    const dem::DEMParameters d;
+    Subsection s(prm, "DEM");
+    prm.declare_entry("Element size", num(d.element_size), Patterns::Double(0),
+                      "Element size d in m: hexagon inscribed diameter, also the thickness "
+                      "h_z (> 0).");
+    prm.declare_entry("Plane state", plane_state_name(d.plane_state),
+                      Patterns::Selection("plane stress|plane strain"),
+                      "Out-of-plane state: plane stress (sigma_zz = 0) or plane strain "
+                      "(eps_zz = 0).");
+    prm.declare_entry("Face area", face_area_name(d.face_area),
+                      Patterns::Selection("reference|current"),
+                      "Face area of a linked pair: reference (S = S0, nominal tractions) or "
+                      "current (S = S0 J R / q, Cauchy-consistent).");
+    prm.declare_entry("Time step factor", num(d.time_step_factor), Patterns::Double(0, 10),
+                      "Time step as a fraction of d/c_p, dimensionless (> 0); used only if "
+                      "Time step = 0.");
+    prm.declare_entry("Time step", num(d.time_step), Patterns::Double(0),
+                      "Prescribed time step in s; 0 = use Time step factor; refused above "
+                      "the stability bound.");
+    prm.declare_entry("Damping ratio", num(d.damping_ratio), Patterns::Double(0, 1),
+                      "Pair damping as a fraction of critical damping, dimensionless "
+                      "(0 = undamped).");
+    prm.declare_entry("Plane stress passes", num(d.plane_stress_passes), Patterns::Integer(1, 50),
+                      "Maximum number of passes of the plane-stress sigma_zz = 0 loop per "
+                      "step (count).");
+    prm.declare_entry("Plane stress tolerance", num(d.plane_stress_tolerance),
+                      Patterns::Double(0),
+                      "Tolerance of the plane-stress loop on |sigma_zz|, dimensionless "
+                      "(relative to the yield stress).");
+  }
+
+  dem::DEMParameters parse_dem(ParameterHandler &prm)
+  {
+    dem::DEMParameters p;
+    Subsection s(prm, "DEM");
+    p.element_size = positive(prm, "DEM", "Element size", "m");
+    p.plane_state = prm.get("Plane state") == "plane strain" ? dem::PlaneState::plane_strain
+                                                             : dem::PlaneState::plane_stress;
+    p.face_area = prm.get("Face area") == "current" ? dem::FaceArea::current
+                                                    : dem::FaceArea::reference;
+    p.time_step_factor = prm.get_double("Time step factor");
+    p.time_step = prm.get_double("Time step");
+    if (p.time_step == 0.0 && !(p.time_step_factor > 0.0))
+      fail("DEM/Time step factor = " + prm.get("Time step factor") +
+           " is invalid: it must be > 0 when DEM/Time step = 0");
+    p.damping_ratio = prm.get_double("Damping ratio");
+    p.plane_stress_passes = get_unsigned(prm, "Plane stress passes");
+    p.plane_stress_tolerance = prm.get_double("Plane stress tolerance");
+    return p;
+  }
+
+  // ----------------------------------------------------------------- Specimen
+  void declare_specimen(ParameterHandler &prm)
+  {
+    const dem::SpecimenParameters d;
+    Subsection s(prm, "Specimen");
+    prm.declare_entry("Width elements", num(d.width_elements), Patterns::Integer(4, 100000),
+                      "Number of elements per row across the specimen (X), count.");
+    prm.declare_entry("Height rows", num(d.height_rows), Patterns::Integer(6, 100000),
+                      "Number of rows along the loading direction (Y), count, platen rows "
+                      "included.");
+    prm.declare_entry("Platen rows", num(d.platen_rows), Patterns::Integer(1, 10),
+                      "Number of rows held by each platen (first and last rows), count.");
+    prm.declare_entry("Load", load_name(d.mode), Patterns::Selection("tension|compression"),
+                      "Loading mode: tension (platens move apart) or compression (together).");
+    prm.declare_entry("Final strain", num(d.final_strain), Patterns::Double(0, 1),
+                      "Nominal axial strain at the end of the test, dimensionless (> 0).");
+    prm.declare_entry("Strain rate", num(d.strain_rate), Patterns::Double(0),
+                      "Nominal axial strain rate after the ramp in 1/s (> 0).");
+    prm.declare_entry("Ramp time", num(d.ramp_time), Patterns::Double(0),
+                      "Duration in s of the smooth start of the platen velocity (>= 0).");
+    prm.declare_entry("Output points", num(d.output_points), Patterns::Integer(10, 1000000),
+                      "Number of rows written to stress_strain.csv, count.");
+  }
+
+  dem::SpecimenParameters parse_specimen(ParameterHandler &prm)
+  {
+    dem::SpecimenParameters p;
+    Subsection s(prm, "Specimen");
+    p.width_elements = get_unsigned(prm, "Width elements");
+    p.height_rows = get_unsigned(prm, "Height rows");
+    p.platen_rows = get_unsigned(prm, "Platen rows");
+    p.mode = prm.get("Load") == "compression" ? dem::LoadMode::compression
+                                              : dem::LoadMode::tension;
+    p.final_strain = positive(prm, "Specimen", "Final strain", "");
+    p.strain_rate = positive(prm, "Specimen", "Strain rate", "1/s");
+    p.ramp_time = prm.get_double("Ramp time");
+    p.output_points = get_unsigned(prm, "Output points");
+    return p;
+  }
+
+  // ------------------------------------------------------------------- Output
+  void declare_output(ParameterHandler &prm)
+  {
+    const OutputParameters d;
+    Subsection s(prm, "Output");
+    prm.declare_entry("Directory", d.directory, Patterns::Anything(),
+                      "Directory (path) for all output files of the run; created if missing.");
+    prm.declare_entry("Picture", d.picture ? "true" : "false", Patterns::Bool(),
+                      "true: also write a PNG plot via gnuplot if gnuplot is available.");
+  }
+
+  OutputParameters parse_output(ParameterHandler &prm)
+  {
+    OutputParameters o;
+    Subsection s(prm, "Output");
+    o.directory = prm.get("Directory");
+    if (trim(o.directory).empty())
+      fail("Output/Directory is empty: give a directory name (e.g. output)");
+    o.picture = prm.get_bool("Picture");
+    return o;
+  }
+} // namespace app
