@@ -1,8 +1,34 @@
 # Unit tests of the DEM core (no deal.II): GoogleTest, registered with ctest.
 add_executable(dem_unit_tests
   unit/test_lattice_hooke.cc
-  unit/test_large_strain.cc)
+  unit/test_large_strain.cc
+  unit/test_tension.cc)
 target_link_libraries(dem_unit_tests PRIVATE dem GTest::gtest_main)
 target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)
 gtest_discover_tests(dem_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Scene tests: the apps on small parameter files (ctest).
+set(SCENE ${CMAKE_CURRENT_SOURCE_DIR}/scene)
+set(SPEC $<TARGET_FILE:specimen_test>)
+add_test(NAME specimen_test_small_run
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_small
+    "-DARGS=--set;Specimen/Width elements=12;--set;Specimen/Height rows=24;--set;Specimen/Final strain=0.01;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_small;${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json" -P ${SCENE}/run_app_check.cmake)
+function(fdc_bad_input name prm msg)
+  add_test(NAME bad_input_${name}
+    COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_${name}
+      "-DARGS=--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_${name};${prm}"
+      -DEXPECT_FAIL=ON "-DEXPECT_MSG=${msg}" -P ${SCENE}/run_app_check.cmake)
+endfunction()
+fdc_bad_input(malformed ${SCENE}/bad/malformed.prm "Line <3> of file")
+fdc_bad_input(unknown ${SCENE}/bad/unknown.prm "Densityy")
+fdc_bad_input(negative_modulus ${SCENE}/bad/negative_modulus.prm "Youngs modulus")
+fdc_bad_input(poisson ${SCENE}/bad/poisson.prm "Poisson ratio")
+add_test(NAME dt_above_bound_refused
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt
+    "-DARGS=--set;DEM/Time step=1e-9;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt;${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm"
+    -DEXPECT_FAIL=ON "-DEXPECT_MSG=stability bound" -P ${SCENE}/run_app_check.cmake)
+
+# Benchmarks (not tests): tests/bench
+add_subdirectory(bench)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace
 {
@@ -58,24 +59,36 @@ TEST(Energy, UndampedElasticFreeVibrationConservesEnergy)
       return r.kinetic + r.elastic;
     };
     const double e0 = total();
+    // diagnostic only: the work of the internal forces (trapezoid over each drift),
+    // which tells a non-conservative dynamics from an inexact elastic-energy observer
+    double work = 0, worst_w = 0;
+    std::vector<double> fx(s.e.fx), fy(s.e.fy), tq(s.e.torque);
     double worst = 0, worst_p = 0;
     const int steps = 10000, every = 10;
     for (int it = 1; it <= steps; ++it)
     {
       s.step();
+      for (std::size_t k = 0; k < ne; ++k)
+      {
+        work += 0.5 * ((fx[k] + s.e.fx[k]) * s.e.dx[k] + (fy[k] + s.e.fy[k]) * s.e.dy[k] +
+                       (tq[k] + s.e.torque[k]) * s.e.dtheta[k]);
+        fx[k] = s.e.fx[k], fy[k] = s.e.fy[k], tq[k] = s.e.torque[k];
+      }
       if (it % every != 0)
         continue;
       worst = std::max(worst, std::abs(total() - e0) / e0);
+      worst_w = std::max(worst_w, std::abs(s.kinetic_energy() - work - e0) / e0);
       double px = 0, py = 0;
       for (std::size_t k = 0; k < ne; ++k)
         px += s.e.mass[k] * s.e.vx[k], py += s.e.mass[k] * s.e.vy[k];
       worst_p = std::max(worst_p, std::hypot(px - px0, py - py0) / pabs);
     }
     const dem::EnergyReport r = s.energy_report();
-    std::printf("[ energy  ] %s: %d steps (%.0f d/c_p), E0 %.4e J, max |E - E0| / E0 = %.3e, "
+    std::printf("[ energy  ] %s: %d steps (%.0f d/c_p), E0 %.4e J, max |E - E0| / E0 = %.3e "
+                "(E = kinetic + elastic_energy()), max |kinetic - work - E0| / E0 = %.3e, "
                 "max |dP| / sum m|v| = %.3e, final kin %.4e el %.4e\n",
                 name(ps), steps, steps * s.dt() * s.constants().c_p / s.prm.element_size, e0, worst,
-                worst_p, r.kinetic, r.elastic);
+                worst_w, worst_p, r.kinetic, r.elastic);
     // issue 2: undamped elastic energy conserved within 0.1 % at every sampled step
     EXPECT_LT(worst, 1e-3) << name(ps);
     // pair forces are equal and opposite to the last bit, so the total momentum only
@@ -104,7 +117,7 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
         worst = std::max(worst, std::abs(row.energy.balance()) / std::abs(row.energy.external));
     const dem::EnergyReport &e = res.rows.back().energy;
     const double rel = std::abs(e.balance()) / std::abs(e.external);
-    std::printf("[ energy  ] %s: strain %.4f, external %.4e J: kin %.3e el %.3e pl %.3e damp %.3e, "
+    std::printf("[ energy  ] %s: interior strain %.4f, external %.4e J: kin %.3e el %.3e pl %.3e damp %.3e, "
                 "|balance| / |external| = %.3e (worst over rows with W > 0: %.3e), "
                 "plastic / external = %.3f, %zu steps\n",
                 name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic,

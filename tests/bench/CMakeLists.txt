@@ -1,0 +1,4 @@
+# Throughput benchmark of the DEM core (prints a figure; never a test).
+add_executable(bench_dem_lattice bench_dem_lattice.cc)
+target_link_libraries(bench_dem_lattice PRIVATE dem)
+target_include_directories(bench_dem_lattice PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)

@@ -1,0 +1,44 @@
+// Element-steps per second of a fully linked periodic hexagonal lattice with
+// plasticity on (every element yielding: pure-shear prestrain beyond yield, then
+// undamped steps with velocity noise), one core. Usage: bench_dem_lattice [n_side] [steps]
+#include "lattice_helpers.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+int main(int argc, char **argv)
+{
+  const std::size_t side = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 224; // 50,176 elements
+  const int steps = argc > 2 ? std::atoi(argv[2]) : 200;
+  for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
+  {
+    dem::System s;
+    test::make_lattice(s, side, side, true, true, test::bronze(), ps);
+    std::mt19937 rng(42);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
+    // drive every element past yield: the lattice is periodic, so prestrain each
+    // pair side directly (deviatoric side values at 1.2 sigma_y)
+    for (std::size_t p = 0; p < s.p.size(); ++p)
+    {
+      const double c2 = s.p.nx[p] * s.p.nx[p] - s.p.ny[p] * s.p.ny[p];
+      s.p.s_ij[p] = s.p.s_ji[p] = 1.2 * 360e6 / std::sqrt(3.0) * c2;
+    }
+    for (int w = 0; w < 5; ++w)
+      s.step();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < steps; ++k)
+      s.step();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::size_t plastic = 0;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      plastic += s.e.eps_p[k] > 0;
+    std::printf("%s: %zu elements, %zu pairs, %d steps, %.3f s, %.3g element-steps/s, %.0f %% elements plastic\n",
+                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", s.e.size(),
+                s.p.size(), steps, wall, static_cast<double>(steps) * s.e.size() / wall,
+                100.0 * plastic / s.e.size());
+  }
+}
