@@ -26,6 +26,10 @@ find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 
 set(FDC_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+# deal_ii_initialize_cached_variables() empties CMAKE_CXX_FLAGS_RELEASE; targets
+# that deal_ii_setup_target() does not touch (dem/, tests, benchmarks) would build
+# at -O0 without this.
+add_compile_options($<$<CONFIG:Release>:-O3> $<$<CONFIG:Release>:-DNDEBUG>)
 
 # --- the DEM core: no deal.II headers, builds in seconds -----------------------
 add_subdirectory(dem)

@@ -546,13 +546,15 @@ namespace dem
     volume_closure_pass();
     split_pass();
     // plastic work density is accumulated in the return; add its volume integral
+    // (weighted by the linked fraction f/2 of the element: the return acts on the
+    // side springs, which represent f/2 of V0; at free faces f < 2)
     double wp_before = 0.0;
     for (std::size_t k = 0; k < e.n_local; ++k)
-      wp_before += e.w_plastic[k] * e.volume0[k];
+      wp_before += e.w_plastic[k] * e.volume0[k] * 0.5 * fab_f_[k];
     return_pass();
     double wp_after = 0.0;
     for (std::size_t k = 0; k < e.n_local; ++k)
-      wp_after += e.w_plastic[k] * e.volume0[k];
+      wp_after += e.w_plastic[k] * e.volume0[k] * 0.5 * fab_f_[k];
     energy.plastic += wp_after - wp_before;
     correction_force_pass();
     for (auto &g : groups)

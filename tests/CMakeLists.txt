@@ -2,7 +2,10 @@
 add_executable(dem_unit_tests
   unit/test_lattice_hooke.cc
   unit/test_large_strain.cc
-  unit/test_tension.cc)
+  unit/test_tension.cc
+  unit/test_wave_speed.cc
+  unit/test_energy.cc
+  unit/test_stability.cc)
 target_link_libraries(dem_unit_tests PRIVATE dem GTest::gtest_main)
 target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)

@@ -21,11 +21,11 @@ int main(int argc, char **argv)
     for (std::size_t k = 0; k < s.e.size(); ++k)
       s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
     // drive every element past yield: the lattice is periodic, so prestrain each
-    // pair side directly (deviatoric side values at 1.2 sigma_y)
+    // pair side directly (deviatoric side values ~1.7 sigma_y in sigma_eq)
     for (std::size_t p = 0; p < s.p.size(); ++p)
     {
       const double c2 = s.p.nx[p] * s.p.nx[p] - s.p.ny[p] * s.p.ny[p];
-      s.p.s_ij[p] = s.p.s_ji[p] = 1.2 * 360e6 / std::sqrt(3.0) * c2;
+      s.p.s_ij[p] = s.p.s_ji[p] = 3.0 * 360e6 * c2;
     }
     for (int w = 0; w < 5; ++w)
       s.step();
