@@ -461,9 +461,25 @@ namespace dem
     }
   }
 
+  // Applies element el's return map to one of its sides (sigma, tau) and returns
+  // the side's plastic work increment (DESIGN.md 3.6): the local tensor at the face
+  // is (sigma_nn, sigma_nt, sigma_tt = t.sigma_hat.t, sigma_zz), trial and corrected.
+  double System::correct_side(int el, double nx, double ny, double &sig, double &tau) const
+  {
+    const double a = map_a_[el], b = map_b_[el];
+    if (a == 0.0 && b == 1.0)
+      return 0.0;
+    const double ttt = tsxx_[el] * ny * ny - 2.0 * tsxy_[el] * nx * ny + tsyy_[el] * nx * nx;
+    const double tc = e.sxx[el] * ny * ny - 2.0 * e.sxy[el] * nx * ny + e.syy[el] * nx * nx;
+    const double s1 = a + b * sig, t1 = b * tau;
+    const double dep =
+      (von_mises(sig, ttt, tau, tszz_[el]) - von_mises(s1, tc, t1, e.szz[el])) / (3.0 * mc_.G);
+    sig = s1, tau = t1;
+    return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
+  }
+
   void System::correction_force_pass()
   {
-    const double G3 = 3.0 * mc_.G;
     const bool damped = prm.damping_ratio > 0.0;
     const bool current_area = prm.face_area == FaceArea::current;
     const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
@@ -476,26 +492,8 @@ namespace dem
       const int a = p.i[k], b = p.j[k];
       const double nx = p.nx[k], ny = p.ny[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-      const double ma = map_a_[a], mb = map_b_[a], na = map_a_[b], nb = map_b_[b];
-      if (ma != 0.0 || mb != 1.0)
-      {
-        // side plastic work (DESIGN.md 3.6): local tensor (sigma_ij, tau_ij, t.s.t, s_zz)
-        const double ttt = tsxx_[a] * ny * ny - 2.0 * tsxy_[a] * nx * ny + tsyy_[a] * nx * nx;
-        const double tc = e.sxx[a] * ny * ny - 2.0 * e.sxy[a] * nx * ny + e.syy[a] * nx * nx;
-        const double s1 = ma + mb * sa, t1 = mb * ta;
-        const double dep = (von_mises(sa, ttt, ta, tszz_[a]) - von_mises(s1, tc, t1, e.szz[a])) / G3;
-        p.w_ij[k] += curve_.stress(e.eps_p[a]) * std::max(dep, 0.0);
-        sa = s1, ta = t1;
-      }
-      if (na != 0.0 || nb != 1.0)
-      {
-        const double ttt = tsxx_[b] * ny * ny - 2.0 * tsxy_[b] * nx * ny + tsyy_[b] * nx * nx;
-        const double tc = e.sxx[b] * ny * ny - 2.0 * e.sxy[b] * nx * ny + e.syy[b] * nx * nx;
-        const double s1 = na + nb * sb, t1 = nb * tb;
-        const double dep = (von_mises(sb, ttt, tb, tszz_[b]) - von_mises(s1, tc, t1, e.szz[b])) / G3;
-        p.w_ji[k] += curve_.stress(e.eps_p[b]) * std::max(dep, 0.0);
-        sb = s1, tb = t1;
-      }
+      p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
+      p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
 
       double area = p.area0[k] * p.weight[k];

@@ -92,6 +92,7 @@ namespace dem
     void split_pass();
     void return_pass();
     void correction_force_pass();
+    double correct_side(int el, double nx, double ny, double &sig, double &tau) const;
     void apply_boundary_velocities(double t);
     void half_kick(double h);
     void drift();

@@ -19,21 +19,12 @@ namespace app
 
   namespace
   {
-    std::string trim(const std::string &s)
-    {
-      const auto b = s.find_first_not_of(" \t\r\n");
-      if (b == std::string::npos)
-        return "";
-      const auto e = s.find_last_not_of(" \t\r\n");
-      return s.substr(b, e - b + 1);
-    }
-
     /// deal.II's own message without its source location and stack trace.
     std::string clean_message(const dealii::ExceptionBase &e)
     {
       std::ostringstream os;
       e.print_info(os);
-      return trim(os.str());
+      return dealii::Utilities::trim(os.str());
     }
 
     bool starts_with(const std::string &s, const std::string &prefix)
@@ -108,9 +99,9 @@ namespace app
       std::string line;
       while (std::getline(in, line))
       {
-        const std::string t = trim(line);
+        const std::string t = dealii::Utilities::trim(line);
         if (starts_with(t, "subsection "))
-          path.push_back(trim(t.substr(11)));
+          path.push_back(dealii::Utilities::trim(t.substr(11)));
         else if (t == "end" && !path.empty())
           path.pop_back();
         else if (starts_with(t, "set ") && t.find('=') != std::string::npos)
@@ -118,7 +109,7 @@ namespace app
           std::string key;
           for (const auto &p : path)
             key += p + "/";
-          key += trim(t.substr(4, t.find('=') - 4));
+          key += dealii::Utilities::trim(t.substr(4, t.find('=') - 4));
           const auto it = allowed.find(key);
           if (it != allowed.end())
             out << line.substr(0, line.find_first_not_of(' ')) << "# Allowed: " << it->second
@@ -154,14 +145,14 @@ namespace app
     if (eq == std::string::npos)
       throw std::invalid_argument("expected the form \"Subsection/Name=value\" (no '=' found)");
     const std::string path = assignment.substr(0, eq);
-    const std::string value = trim(assignment.substr(eq + 1));
+    const std::string value = dealii::Utilities::trim(assignment.substr(eq + 1));
 
     std::vector<std::string> parts;
     {
       std::istringstream is(path);
       std::string part;
       while (std::getline(is, part, '/'))
-        parts.push_back(trim(part));
+        parts.push_back(dealii::Utilities::trim(part));
       if (!path.empty() && path.back() == '/')
         parts.emplace_back();
     }

@@ -65,19 +65,10 @@ namespace app
       return static_cast<unsigned int>(prm.get_integer(name));
     }
 
-    std::string trim(const std::string &s)
-    {
-      const auto b = s.find_first_not_of(" \t\r\n");
-      if (b == std::string::npos)
-        return "";
-      const auto e = s.find_last_not_of(" \t\r\n");
-      return s.substr(b, e - b + 1);
-    }
-
     /// Strict text -> double: the whole (trimmed) text must be one finite number.
     bool to_double(const std::string &text, double &out)
     {
-      const std::string t = trim(text);
+      const std::string t = dealii::Utilities::trim(text);
       if (t.empty())
         return false;
       errno = 0;
@@ -104,13 +95,13 @@ namespace app
   std::vector<std::pair<double, double>> parse_hardening_table(const std::string &text)
   {
     std::vector<std::pair<double, double>> table;
-    if (trim(text).empty())
+    if (dealii::Utilities::trim(text).empty())
       return table;
     std::istringstream is(text);
     std::string item;
     while (std::getline(is, item, ','))
     {
-      const std::string point = trim(item);
+      const std::string point = dealii::Utilities::trim(item);
       const auto colon = point.find(':');
       double eps = 0, sigma = 0;
       if (point.empty() || colon == std::string::npos ||
@@ -125,7 +116,7 @@ namespace app
       table.emplace_back(eps, sigma);
     }
     // A trailing comma ("0:1e8,") leaves no empty item for getline: reject it too.
-    if (trim(text).back() == ',')
+    if (dealii::Utilities::trim(text).back() == ',')
       fail("Material/Hardening table: trailing ',' in \"" + text + "\"");
     return table;
   }
@@ -283,7 +274,7 @@ namespace app
     OutputParameters o;
     Subsection s(prm, "Output");
     o.directory = prm.get("Directory");
-    if (trim(o.directory).empty())
+    if (dealii::Utilities::trim(o.directory).empty())
       fail("Output/Directory is empty: give a directory name (e.g. output)");
     o.picture = prm.get_bool("Picture");
     return o;

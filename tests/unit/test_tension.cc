@@ -114,20 +114,32 @@ namespace
                 s.equivalent_hardening_modulus, s.plastic_lateral_ratio, s.energy_balance_error,
                 s.elements, s.steps, s.element_steps_per_s);
   }
+  /// The DEM specimen (damping 0.1, quasi-static) and the analytical J2 curve,
+  /// both fitted the same way.
+  struct Measured
+  {
+    dem::SpecimenSummary dem, j2;
+  };
+  Measured tension(const dem::Material &m, dem::PlaneState ps)
+  {
+    dem::DEMParameters d;
+    d.plane_state = ps;
+    d.damping_ratio = 0.1;
+    Measured out;
+    out.dem = dem::run_specimen(m, d, small_specimen()).summary;
+    dem::fit_specimen(j2_curve(m, ps == dem::PlaneState::plane_strain, 0.04), m, ps, out.j2);
+    const bool pe = ps == dem::PlaneState::plane_strain;
+    print(pe ? "DEM plane strain" : "DEM plane stress", out.dem);
+    print(pe ? "J2  plane strain" : "J2  plane stress", out.j2);
+    return out;
+  }
 } // namespace
 
 TEST(Tension, PlaneStressMatchesInputMaterial)
 {
-  dem::Material m;
-  dem::DEMParameters d;
-  d.plane_state = dem::PlaneState::plane_stress;
-  d.damping_ratio = 0.1;
-  const auto res = dem::run_specimen(m, d, small_specimen());
-  const auto &s = res.summary;
-  print("DEM plane stress", s);
-  dem::SpecimenSummary ref;
-  dem::fit_specimen(j2_curve(m, false, 0.04), m, dem::PlaneState::plane_stress, ref);
-  print("J2  plane stress", ref);
+  const dem::Material m;
+  const Measured r = tension(m, dem::PlaneState::plane_stress);
+  const auto &s = r.dem, &ref = r.j2;
   // tolerances of issue 2; the interior measure is exact for affine states, the
   // remainder is quasi-static (dynamic) error and the finite strain of the DEM
   EXPECT_NEAR(s.youngs_modulus, m.youngs_modulus, 0.02 * m.youngs_modulus);
@@ -140,16 +152,9 @@ TEST(Tension, PlaneStressMatchesInputMaterial)
 
 TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
 {
-  dem::Material m;
-  dem::DEMParameters d;
-  d.plane_state = dem::PlaneState::plane_strain;
-  d.damping_ratio = 0.1;
-  const auto res = dem::run_specimen(m, d, small_specimen());
-  const auto &s = res.summary;
-  print("DEM plane strain", s);
-  dem::SpecimenSummary ref;
-  dem::fit_specimen(j2_curve(m, true, 0.04), m, dem::PlaneState::plane_strain, ref);
-  print("J2  plane strain", ref);
+  const dem::Material m;
+  const Measured r = tension(m, dem::PlaneState::plane_strain);
+  const auto &s = r.dem, &ref = r.j2;
   const double nu = m.poisson_ratio, E = m.youngs_modulus;
   EXPECT_NEAR(s.plane_strain_modulus, E / (1 - nu * nu), 0.02 * E / (1 - nu * nu));
   EXPECT_NEAR(s.in_plane_poisson_ratio, nu / (1 - nu), 0.03 * nu / (1 - nu));
@@ -171,13 +176,7 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
 
 TEST(Tension, DISABLED_PlaneStrainAxialHardeningSlope)
 {
-  dem::Material m;
-  dem::DEMParameters d;
-  d.plane_state = dem::PlaneState::plane_strain;
-  d.damping_ratio = 0.1;
-  const auto res = dem::run_specimen(m, d, small_specimen());
-  dem::SpecimenSummary ref;
-  dem::fit_specimen(j2_curve(m, true, 0.04), m, dem::PlaneState::plane_strain, ref);
+  const Measured r = tension(dem::Material(), dem::PlaneState::plane_strain);
   // issue 2: hardening modulus within 5 % of the analytical plane-strain J2 curve
-  EXPECT_NEAR(res.summary.hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
+  EXPECT_NEAR(r.dem.hardening_modulus, r.j2.hardening_modulus, 0.05 * r.j2.hardening_modulus);
 }
