@@ -35,7 +35,7 @@ namespace dem
 
   struct SpecimenRow
   {
-    double time, strain, stress, lateral_strain, eps_p, axial_plastic, szz, seq;
+    double time, strain, stress, lateral_strain, lateral_stress, eps_p, axial_plastic, szz, seq;
     double section_nominal, section_true;
     EnergyReport energy;
   };

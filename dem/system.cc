@@ -183,8 +183,12 @@ namespace dem
       const double s = p.nx[k] * nyn - p.ny[k] * nxn;
       const double c = p.nx[k] * nxn + p.ny[k] * nyn;
       const double dphi = small_angle(s, c);
-      const double qa = p.q_ij[k], qb = p.q_ji[k], qsum = qa + qb;
+      // midpoint arms: the normal strain increment dr / (r_old + dr/2) sums to
+      // ln(r/r0) to third order, so a closed cycle of r leaves no strain (with
+      // dr / r_old each cycle of amplitude eps ratchets the strain by ~eps^2)
       const double dr = rn - p.r[k];
+      const double mid = 1.0 + 0.5 * dr / (p.q_ij[k] + p.q_ji[k]);
+      const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
       dr_[k] = dr;
       du_[k] = qsum * dphi - (qa * e.dtheta[a] + qb * e.dtheta[b]);
       p.nx[k] = nxn;
@@ -320,7 +324,9 @@ namespace dem
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
         continue;
       const int a = p.i[k], b = p.j[k];
-      const double qa = p.q_ij[k], qb = p.q_ji[k];
+      const double q0a = p.q_ij[k], q0b = p.q_ji[k];
+      const double mid = 1.0 + 0.5 * dr_[k] / (q0a + q0b);
+      const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
       const double inv_den = 1.0 / (two_g * (qa + qb));
       const double dr = dr_[k], du = du_[k];
       const double da = D * dsm_[a], db = D * dsm_[b];
@@ -335,8 +341,8 @@ namespace dem
       ta += two_g * dg_a;
       tb += two_g * dg_b;
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-      p.q_ij[k] = qa * (1.0 + de_a);
-      p.q_ji[k] = qb * (1.0 + de_b);
+      p.q_ij[k] = q0a + qa * de_a;
+      p.q_ji[k] = q0b + qb * de_b;
       const double nx = p.nx[k], ny = p.ny[k];
       const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
       const double wb = e.radius[b] * p.area0[k] / e.volume0[b];

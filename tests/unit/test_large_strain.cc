@@ -107,3 +107,89 @@ TEST(LargeStrain, IsochoricShearTransmitsNoSpuriousPressure)
         EXPECT_LT(r.max_mean_virial, 0.05 * 360e6);
       }
 }
+
+namespace
+{
+  double max_abs_mean_stress(const dem::System &s)
+  {
+    double w = 0;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      w = std::max(w, std::abs(s.e.sxx[k] + s.e.syy[k] + s.e.szz[k]) / 3.0);
+    return w;
+  }
+} // namespace
+
+TEST(LargeStrain, VelocityNoiseDoesNotRatchetTheMeanStress)
+{
+  for (auto ps : {dem::PlaneState::plane_strain, dem::PlaneState::plane_stress})
+  {
+    dem::System s;
+    test::make_lattice(s, 20, 20, true, true, test::bronze(), ps);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 1.0); // 1 m/s
+    double px = 0, py = 0;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+    {
+      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
+      px += s.e.vx[k], py += s.e.vy[k];
+    }
+    for (std::size_t k = 0; k < s.e.size(); ++k) // no net momentum
+      s.e.vx[k] -= px / s.e.size(), s.e.vy[k] -= py / s.e.size();
+    double peak = 0;
+    for (int it = 0; it < 40000; ++it)
+    {
+      s.step();
+      if (it % 100 == 0)
+        peak = std::max(peak, max_abs_mean_stress(s));
+    }
+    // quench: pair damping 0.3 of critical (stable at 0.2 d/c_p) until the lattice is at rest
+    s.prm.damping_ratio = 0.3;
+    for (int it = 0; it < 30000; ++it)
+      s.step();
+    const double residual = max_abs_mean_stress(s);
+    double avg = 0;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      avg += (s.e.sxx[k] + s.e.syy[k] + s.e.szz[k]) / 3.0 / s.e.size();
+    double seqmax = 0;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      seqmax = std::max(seqmax, std::hypot(0.5 * (s.e.sxx[k] - s.e.syy[k]), s.e.sxy[k]));
+    std::printf("  average sigma_m %.3g kPa, max shear %.3g kPa\n", avg / 1e3, seqmax / 1e3);
+    std::printf("%s: peak |sigma_m| during noise %.3g MPa, residual after quench %.3g kPa, kinetic %.3g J\n",
+                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", peak / 1e6,
+                residual / 1e3, s.kinetic_energy());
+    // issue 2, test 8: the noise must leave no element's mean stress above 0.1 % sigma_y
+    EXPECT_LT(residual, 1e-3 * 360e6);
+    EXPECT_GT(peak, 10 * 1e-3 * 360e6); // the noise did load the lattice
+  }
+}
+
+TEST(LargeStrain, FreeFacesPumpNoEnergy)
+{
+  for (auto ps : {dem::PlaneState::plane_strain, dem::PlaneState::plane_stress})
+  {
+    dem::System s;
+    test::make_lattice(s, 40, 40, false, false, test::bronze(0.295, false), ps);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng), s.e.omega[k] = noise(rng) / s.e.radius[k];
+    // total energy averaged over windows (elastic_energy() has a bias for such a
+    // rough field, but a bias does not drift; pumping at the faces would)
+    auto window = [&](int n) {
+      double sum = 0;
+      for (int it = 0; it < n; ++it)
+      {
+        s.step();
+        if (it % 10 == 0)
+          sum += s.kinetic_energy() + s.elastic_energy();
+      }
+      return sum / (n / 10);
+    };
+    window(1000);
+    const double early = window(4500), late = window(4500);
+    std::printf("%s: total energy late/early window %.6f\n",
+                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", late / early);
+    // issue 2, test 8: no energy pumped at free faces, 0.1 % over 1e4 undamped steps
+    EXPECT_NEAR(late / early, 1.0, 1e-3);
+  }
+}
