@@ -25,7 +25,12 @@ namespace dem
   {
     unsigned int width_elements = 40;   // elements per row (X)
     unsigned int height_rows = 80;      // rows (Y, loading direction)
-    unsigned int platen_rows = 2;       // rows held by each platen
+    /// Rows held by each platen. One row: two or more rows moved rigidly in Y fix
+    /// eps_yy = 0 inside the platen, and in plane strain (eps_zz = 0, plastic
+    /// incompressibility) that forbids lateral contraction there: the grips then
+    /// constrain the specimen and the axial hardening slope of a 32 x 64 specimen
+    /// came out 1377 instead of 1202 MPa (1 row: 1231).
+    unsigned int platen_rows = 1;
     LoadMode mode = LoadMode::tension;
     double final_strain = 0.04;         // nominal axial strain at the end
     double strain_rate = 2e4;           // 1/s, after the ramp

@@ -145,7 +145,7 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
       v->assign(np, 0.0);
     for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &m1_, &m2_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
@@ -315,7 +315,7 @@ namespace dem
   void System::split_pass()
   {
     const std::size_t n = e.size();
-    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_})
+    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_, &m1_, &m2_})
       std::fill_n(v->begin(), n, 0.0);
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     const std::size_t np = p.size();
@@ -351,6 +351,9 @@ namespace dem
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
       sxx_[a] += wa * nx * ax, sxy_[a] += wa * nx * ay, syx_[a] += wa * ny * ax, syy_[a] += wa * ny * ay;
       sxx_[b] += wb * nx * bx, sxy_[b] += wb * nx * by, syx_[b] += wb * ny * bx, syy_[b] += wb * ny * by;
+      // side moments for the energy the return releases
+      m1_[a] += wa * sa, m2_[a] += wa * (sa * sa + ta * ta);
+      m1_[b] += wb * sb, m2_[b] += wb * (sb * sb + tb * tb);
     }
   }
 
@@ -462,6 +465,20 @@ namespace dem
         e.eps_p[k] = ep;
         map_a_[k] = a;
         map_b_[k] = b;
+        if (a != 0.0 || b != 1.0)
+        {
+          // dissipation = drop of elastic_energy()'s element term under the side map
+          // sigma <- a + b sigma, tau <- b tau (exact for the energy the observer reports)
+          const double f = fab_f_[k], m1 = m1_[k], m2 = m2_[k];
+          const double sm0 = (tsxx_[k] + tsyy_[k] + tszz_[k]) / 3.0, sm1 = (sxx + syy + szz) / 3.0;
+          const double p0 = c.lambda / c.K * sm0, p1 = c.lambda / c.K * sm1;
+          const double m1n = a * f + b * m1, m2n = a * a * f + 2.0 * a * b * m1 + b * b * m2;
+          const double e0 = (m2 - 2.0 * p0 * m1 + p0 * p0 * f + (tszz_[k] - p0) * (tszz_[k] - p0)) / (4.0 * c.G) +
+                            c.lambda * sm0 * sm0 / (2.0 * c.K * c.K);
+          const double e1 = (m2n - 2.0 * p1 * m1n + p1 * p1 * f + (szz - p1) * (szz - p1)) / (4.0 * c.G) +
+                            c.lambda * sm1 * sm1 / (2.0 * c.K * c.K);
+          energy.plastic += e.volume0[k] * (e0 - e1);
+        }
       }
       e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
     }
@@ -549,17 +566,7 @@ namespace dem
     kinematics_pass();
     volume_closure_pass();
     split_pass();
-    // plastic work density is accumulated in the return; add its volume integral
-    // (weighted by the linked fraction f/2 of the element: the return acts on the
-    // side springs, which represent f/2 of V0; at free faces f < 2)
-    double wp_before = 0.0;
-    for (std::size_t k = 0; k < e.n_local; ++k)
-      wp_before += e.w_plastic[k] * e.volume0[k] * 0.5 * fab_f_[k];
     return_pass();
-    double wp_after = 0.0;
-    for (std::size_t k = 0; k < e.n_local; ++k)
-      wp_after += e.w_plastic[k] * e.volume0[k] * 0.5 * fab_f_[k];
-    energy.plastic += wp_after - wp_before;
     correction_force_pass();
     for (auto &g : groups)
     {

@@ -106,7 +106,7 @@ namespace dem
     // scratch per element
     Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
     Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
-    Vec dsm_, map_a_, map_b_;
+    Vec dsm_, map_a_, map_b_, m1_, m2_;
     Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
     std::vector<int> nlinked_;
     Vec fx_old_, fy_old_;

@@ -164,19 +164,9 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
   EXPECT_NEAR(s.yield_stress, ref.yield_stress, 0.02 * ref.yield_stress);
   // The element-level hardening (sigma_eq vs eps_p) is exact: 900 MPa within 0.1 %.
   EXPECT_NEAR(s.equivalent_hardening_modulus, m.hardening_modulus, 1e-3 * m.hardening_modulus);
-  // KNOWN GAP (issue 2 open): the axial slope d sigma_yy / d eps_p,axial is 1377 MPa
-  // against 1202 MPa of the analytical curve (+14.6 %); asserted within 5 % in
-  // DISABLED_Tension.PlaneStrainAxialHardeningSlope below.
-  std::printf("plane-strain axial hardening slope: DEM %.4g, J2 %.4g (%+.1f %%)\n",
-              s.hardening_modulus, ref.hardening_modulus,
-              100 * (s.hardening_modulus / ref.hardening_modulus - 1));
+  // issue 2: hardening modulus within 5 % of the analytical plane-strain J2 curve
+  // (one platen row: see SpecimenParameters::platen_rows)
+  EXPECT_NEAR(s.hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
   // issue 2, test 8: the plastic lateral ratio in plane-strain tension stays <= 1
   EXPECT_LE(s.plastic_lateral_ratio, 1.0);
-}
-
-TEST(Tension, DISABLED_PlaneStrainAxialHardeningSlope)
-{
-  const Measured r = tension(dem::Material(), dem::PlaneState::plane_strain);
-  // issue 2: hardening modulus within 5 % of the analytical plane-strain J2 curve
-  EXPECT_NEAR(r.dem.hardening_modulus, r.j2.hardening_modulus, 0.05 * r.j2.hardening_modulus);
 }
