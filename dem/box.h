@@ -18,6 +18,15 @@ namespace dem
       if (periodic_y)
         dy -= ly * std::nearbyint(dy / ly);
     }
+    /// Minimum image for vectors shorter than 1.5 periods (pairs of a step):
+    /// branches instead of a division.
+    void nearest_image(double &dx, double &dy) const
+    {
+      if (periodic_x)
+        dx += dx > 0.5 * lx ? -lx : (dx < -0.5 * lx ? lx : 0.0);
+      if (periodic_y)
+        dy += dy > 0.5 * ly ? -ly : (dy < -0.5 * ly ? ly : 0.0);
+    }
     void wrap(double &x, double &y) const
     {
       if (periodic_x)

@@ -145,10 +145,10 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
       v->assign(np, 0.0);
     for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &m1_, &m2_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &m1_, &m2_, &jr_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
-    nlinked_.assign(n, 0);
+    update_topology();
     for (auto &g : groups)
       if (g.kind == GroupKind::platen)
       {
@@ -160,15 +160,43 @@ namespace dem
 
   // ---------------------------------------------------------------- pair passes
 
+  // What depends only on which pairs are linked and on their reference vectors:
+  // per-pair Eq. 1 weights w = R S0 / V0 of both ends; per element the number of
+  // linked pairs, the fabric sum f = sum w, the reference least-squares matrix
+  // sum X (x) X and the reference fabric G = sum w X^ (x) X^.
+  void System::update_topology()
+  {
+    const std::size_t n = e.size(), np = p.size();
+    pw_a_.assign(np, 0.0);
+    pw_b_.assign(np, 0.0);
+    for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
+      v->assign(n, 0.0);
+    nlinked_.assign(n, 0);
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      const int a = p.i[k], b = p.j[k];
+      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
+      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      pw_a_[k] = wa, pw_b_[k] = wb;
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      fab_f_[a] += wa, fab_f_[b] += wb;
+      ++nlinked_[a], ++nlinked_[b];
+      const double X = p.xref[k], Y = p.yref[k];
+      const double rxx = X * X, rxy = X * Y, ryy = Y * Y, il2 = 1.0 / (rxx + ryy);
+      rxx_[a] += rxx, rxy_[a] += rxy, ryy_[a] += ryy;
+      rxx_[b] += rxx, rxy_[b] += rxy, ryy_[b] += ryy;
+      gxx_[a] += wa * rxx * il2, gxy_[a] += wa * rxy * il2, gyy_[a] += wa * ryy * il2;
+      gxx_[b] += wb * rxx * il2, gxy_[b] += wb * rxy * il2, gyy_[b] += wb * ryy * il2;
+    }
+  }
+
   void System::kinematics_pass()
   {
     const std::size_t n = e.size();
     std::fill_n(acc_a_.begin(), n, 0.0);
-    std::fill_n(fab_f_.begin(), n, 0.0);
-    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_, &syx_, &syy_,
-                   &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_})
+    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &sxx_, &sxy_, &syx_, &syy_, &fxx_, &fxy_, &fyy_})
       std::fill_n(v->begin(), n, 0.0);
-    std::fill_n(nlinked_.begin(), n, 0);
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
@@ -176,7 +204,7 @@ namespace dem
     {
       const int a = p.i[k], b = p.j[k];
       double rx = e.x[b] - e.x[a], ry = e.y[b] - e.y[a];
-      box.minimum_image(rx, ry);
+      box.nearest_image(rx, ry);
       const double rn = std::sqrt(rx * rx + ry * ry);
       const double inv = 1.0 / rn;
       const double nxn = rx * inv, nyn = ry * inv;
@@ -196,8 +224,7 @@ namespace dem
       p.r[k] = rn;
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
         continue;
-      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
-      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      const double wa = pw_a_[k], wb = pw_b_[k];
       const double eps = two_g * dr / qsum;
       // the split without the D terms (the D terms are added in split_pass), and
       // the current fabric F
@@ -225,20 +252,10 @@ namespace dem
       }
       acc_a_[a] += wa * eps;
       acc_a_[b] += wb * eps;
-      fab_f_[a] += wa;
-      fab_f_[b] += wb;
-      ++nlinked_[a];
-      ++nlinked_[b];
       const double X = p.xref[k], Y = p.yref[k];
       const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
-      const double rxx = X * X, rxy = X * Y, ryy = Y * Y;
-      const double il2 = 1.0 / (rxx + ryy);
-      gxx_[a] += wa * rxx * il2, gxy_[a] += wa * rxy * il2, gyy_[a] += wa * ryy * il2;
-      gxx_[b] += wb * rxx * il2, gxy_[b] += wb * rxy * il2, gyy_[b] += wb * ryy * il2;
       bxx_[a] += bxx, bxy_[a] += bxy, byx_[a] += byx, byy_[a] += byy;
       bxx_[b] += bxx, bxy_[b] += bxy, byx_[b] += byx, byy_[b] += byy;
-      rxx_[a] += rxx, rxy_[a] += rxy, ryy_[a] += ryy;
-      rxx_[b] += rxx, rxy_[b] += rxy, ryy_[b] += ryy;
     }
   }
 
@@ -344,8 +361,7 @@ namespace dem
       p.q_ij[k] = q0a + qa * de_a;
       p.q_ji[k] = q0b + qb * de_b;
       const double nx = p.nx[k], ny = p.ny[k];
-      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
-      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
+      const double wa = pw_a_[k], wb = pw_b_[k];
       // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
       const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
@@ -482,6 +498,16 @@ namespace dem
       }
       e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
     }
+    if (prm.face_area == FaceArea::current)
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        // J R of the element for the face areas S = S0 J R / q; in plane stress J
+        // includes the thickness change (plastic + elastic eps_zz)
+        double lnv = e.ln_j[k];
+        if (plane_stress)
+          lnv += e.eps_zz_p[k] - mc_.nu / mc_.E * (e.sxx[k] + e.syy[k]);
+        jr_[k] = std::exp(lnv) * e.radius[k];
+      }
   }
 
   // Applies element el's return map to one of its sides (sigma, tau) and returns
@@ -505,7 +531,6 @@ namespace dem
   {
     const bool damped = prm.damping_ratio > 0.0;
     const bool current_area = prm.face_area == FaceArea::current;
-    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
     const double dt = dt_;
     const std::size_t np = p.size();
     for (std::size_t k = 0; k < np; ++k)
@@ -524,15 +549,7 @@ namespace dem
       {
         // S = S0 J R / q per side (virial consistency), J the volume ratio; in plane
         // stress J includes the thickness change (plastic + elastic eps_zz)
-        double la = e.ln_j[a], lb = e.ln_j[b];
-        if (plane_stress)
-        {
-          const double cz = -mc_.nu / mc_.E;
-          la += e.eps_zz_p[a] + cz * (e.sxx[a] + e.syy[a]);
-          lb += e.eps_zz_p[b] + cz * (e.sxx[b] + e.syy[b]);
-        }
-        const double ja = std::exp(la), jb = std::exp(lb);
-        area *= 0.5 * (ja * e.radius[a] / p.q_ij[k] + jb * e.radius[b] / p.q_ji[k]);
+        area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
       }
       const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
       double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;

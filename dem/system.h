@@ -71,6 +71,11 @@ namespace dem
     const MaterialConstants &constants() const { return mc_; }
     const HardeningCurve &hardening() const { return curve_; }
 
+    /// Recomputes what depends on the set of linked pairs (weights, fabric,
+    /// reference least-squares matrices). Called by setup(); call it again
+    /// whenever pairs are added, removed, linked or unlinked.
+    void update_topology();
+
     /// One velocity-Verlet step.
     void step();
     /// Recomputes forces and stresses for the current positions without moving
@@ -106,7 +111,8 @@ namespace dem
     // scratch per element
     Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
     Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
-    Vec dsm_, map_a_, map_b_, m1_, m2_;
+    Vec dsm_, map_a_, map_b_, m1_, m2_, jr_;
+    Vec pw_a_, pw_b_; // Eq. 1 weights of the two ends of each pair
     Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
     std::vector<int> nlinked_;
     Vec fx_old_, fy_old_;
