@@ -135,8 +135,17 @@ namespace dem
       for (auto k : mid_row)
         xmin = std::min(xmin, sys.e.x[k]), xmax = std::max(xmax, sys.e.x[k]);
       const double width = xmax - xmin + g.d;
+      // current thickness (plane stress: the elements' eps_zz, plastic + elastic)
+      double thick = thickness;
+      if (dem_prm.plane_state == PlaneState::plane_stress)
+      {
+        double lz = 0;
+        for (auto k : mid_row)
+          lz += sys.e.eps_zz_p[k] - mat.poisson_ratio / mat.youngs_modulus * (sys.e.sxx[k] + sys.e.syy[k]);
+        thick *= std::exp(lz / static_cast<double>(mid_row.size()));
+      }
       r.section_nominal = -sign * force / (width0 * thickness);
-      r.section_true = -sign * force / (width * thickness);
+      r.section_true = -sign * force / (width * thick);
       r.energy = sys.energy_report();
       res.rows.push_back(r);
       if (progress)

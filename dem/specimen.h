@@ -41,7 +41,8 @@ namespace dem
   struct SpecimenRow
   {
     double time, strain, stress, lateral_strain, lateral_stress, eps_p, axial_plastic, szz, seq;
-    double section_nominal, section_true;
+    double section_nominal; ///< section force / (initial width x thickness)
+    double section_true;    ///< section force / (current width x current thickness), mid-height
     EnergyReport energy;
   };
 

@@ -107,11 +107,11 @@ namespace
 
   void print(const char *what, const dem::SpecimenSummary &s)
   {
-    std::printf("%s: E %.5g E' %.5g nu %.4f nu' %.4f sy %.5g H %.5g Heq %.5g lateral %.4f "
+    std::printf("%s: E %.5g E' %.5g nu %.4f nu' %.4f sy %.5g H %.5g Heq %.5g Htrue %.5g lateral %.4f "
                 "energy %.3g, %zu elements, %zu steps, %.3g element-steps/s\n",
                 what, s.youngs_modulus, s.plane_strain_modulus, s.poisson_ratio,
                 s.in_plane_poisson_ratio, s.yield_stress, s.hardening_modulus,
-                s.equivalent_hardening_modulus, s.plastic_lateral_ratio, s.energy_balance_error,
+                s.equivalent_hardening_modulus, s.true_section_hardening_modulus, s.plastic_lateral_ratio, s.energy_balance_error,
                 s.elements, s.steps, s.element_steps_per_s);
   }
   /// The DEM specimen (damping 0.1, quasi-static) and the analytical J2 curve,
@@ -148,6 +148,9 @@ TEST(Tension, PlaneStressMatchesInputMaterial)
   EXPECT_NEAR(s.hardening_modulus, m.hardening_modulus, 0.05 * m.hardening_modulus);
   // no spurious plastic dilatancy: the plastic lateral ratio is 1/2 (DESIGN.md 3.5)
   EXPECT_NEAR(s.plastic_lateral_ratio, 0.5, 0.03 * 0.5);
+  // issue 2, test 8: the true stress the section transmits (force per current width
+  // and thickness, mid-height) hardens within 5 % of H
+  EXPECT_NEAR(s.true_section_hardening_modulus, m.hardening_modulus, 0.05 * m.hardening_modulus);
 }
 
 TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
@@ -167,6 +170,9 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
   // issue 2: hardening modulus within 5 % of the analytical plane-strain J2 curve
   // (one platen row: see SpecimenParameters::platen_rows)
   EXPECT_NEAR(s.hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
+  // issue 2, test 8: the true section stress (force per current width) hardens like
+  // the analytical curve, within 5 %
+  EXPECT_NEAR(s.true_section_hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
   // issue 2, test 8: the plastic lateral ratio in plane-strain tension stays <= 1
   EXPECT_LE(s.plastic_lateral_ratio, 1.0);
 }
