@@ -55,6 +55,6 @@ namespace dem
     double damping_ratio = 0.0;
     /// Plane-stress sigma_zz loop: passes and tolerance (relative to sigma_y).
     unsigned int plane_stress_passes = 8;
-    double plane_stress_tolerance = 1e-10;
+    double plane_stress_tolerance = 1e-6; // |sigma_zz| / sigma_y (1e-10 gave the same tension results, 1.38x slower)
   };
 } // namespace dem

@@ -169,6 +169,7 @@ namespace dem
     const std::size_t n = e.size(), np = p.size();
     pw_a_.assign(np, 0.0);
     pw_b_.assign(np, 0.0);
+    pc_.assign(np, 0.0);
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
@@ -178,6 +179,9 @@ namespace dem
       const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
       const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
       pw_a_[k] = wa, pw_b_[k] = wb;
+      // critical pair damping 2 sqrt(k m_eff), k = 2G S0 / (q_ij + q_ji) at linking
+      const double kp = 2.0 * mc_.G * p.area0[k] / (p.q_ij[k] + p.q_ji[k]);
+      pc_[k] = 2.0 * std::sqrt(kp / (e.inv_mass[a] + e.inv_mass[b])) * p.weight[k];
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
         continue;
       fab_f_[a] += wa, fab_f_[b] += wb;
@@ -556,10 +560,7 @@ namespace dem
       double tq = tau;
       if (damped)
       {
-        const double qsum = p.q_ij[k] + p.q_ji[k];
-        const double kp = 2.0 * mc_.G * p.area0[k] / qsum;
-        const double meff = 1.0 / (e.inv_mass[a] + e.inv_mass[b]);
-        const double cd = 2.0 * prm.damping_ratio * std::sqrt(kp * meff) * p.weight[k];
+        const double cd = prm.damping_ratio * pc_[k];
         const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
         const double vn = rvx * nx + rvy * ny;
         const double vt = -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);

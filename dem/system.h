@@ -113,6 +113,7 @@ namespace dem
     Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
     Vec dsm_, map_a_, map_b_, m1_, m2_, jr_;
     Vec pw_a_, pw_b_; // Eq. 1 weights of the two ends of each pair
+    Vec pc_;          // critical damping coefficient of each pair
     Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
     std::vector<int> nlinked_;
     Vec fx_old_, fy_old_;
