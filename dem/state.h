@@ -41,7 +41,8 @@ namespace dem
     Vec w_plastic; // plastic work density, J/m^3
     Vec ln_j;      // log of the geometric in-plane area ratio
     Vec eps_zz_p;  // out-of-plane plastic strain (thickness change in plane stress)
-    std::vector<std::uint8_t> full_prev; // had a full linked neighbourhood last step
+    Vec p_side;    // volumetric part P of the side values (sum of D dsm, mapped by returns)
+    std::vector<std::uint8_t> volume_measure; // dem::VolumeMeasure used in the last step
 
     void resize(std::size_t n);
   };

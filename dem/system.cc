@@ -145,7 +145,7 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
       v->assign(np, 0.0);
     for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &m1_, &m2_, &jr_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &jr_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
     update_topology();
@@ -170,9 +170,22 @@ namespace dem
     pw_a_.assign(np, 0.0);
     pw_b_.assign(np, 0.0);
     pc_.assign(np, 0.0);
+    beta_a_.assign(np, 1.0);
+    beta_b_.assign(np, 1.0);
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
+    elem_pair_start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < np; ++k)
+      ++elem_pair_start_[p.i[k] + 1], ++elem_pair_start_[p.j[k] + 1];
+    for (std::size_t k = 0; k < n; ++k)
+      elem_pair_start_[k + 1] += elem_pair_start_[k];
+    elem_pairs_.assign(elem_pair_start_[n], 0);
+    {
+      std::vector<std::size_t> fill(elem_pair_start_.begin(), elem_pair_start_.end() - 1);
+      for (std::size_t k = 0; k < np; ++k)
+        elem_pairs_[fill[p.i[k]]++] = k, elem_pairs_[fill[p.j[k]]++] = k;
+    }
     for (std::size_t k = 0; k < np; ++k)
     {
       const int a = p.i[k], b = p.j[k];
@@ -263,80 +276,186 @@ namespace dem
     }
   }
 
-  // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family):
-  // elements with a full linked neighbourhood take the volume change from the
-  // least-squares deformation gradient against the reference vectors (total form),
-  // so that tr(sigma) + sigma_zz rises by exactly 3 K dln(J); elements with fewer
-  // than 6 linked neighbours use the pair-based (kinematic) closure
-  // A / (3 - D (f + c)), which has an energy potential.
+  // Volume ratio of element k from its own linked pair lengths: the metric C of an
+  // affine map fitted by least squares to r_j^2 = X_j . C . X_j (exact for affine
+  // motion; a function of pair lengths only). False if fewer than 3 pairs or the
+  // fit is degenerate.
+  bool System::metric_ln_j(std::size_t k, double &lnj)
+  {
+    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, rhs[3] = {0, 0, 0};
+    int count = 0;
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
+      const double phi[3] = {X * X, 2 * X * Y, Y * Y};
+      for (int u = 0; u < 3; ++u)
+      {
+        rhs[u] += phi[u] * r2;
+        for (int v = 0; v < 3; ++v)
+          M[u][v] += phi[u] * phi[v];
+      }
+      ++count;
+    }
+    if (count < 3)
+      return false;
+    const double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                       M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                       M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    const double scale = M[0][0] + M[1][1] + M[2][2];
+    if (std::abs(det) < 1e-6 * scale * scale * scale)
+      return false;
+    double c[3];
+    for (int u = 0; u < 3; ++u)
+    {
+      double A[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          A[i][j] = j == u ? rhs[i] : M[i][j];
+      c[u] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+              A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) / det;
+    }
+    const double detc = c[0] * c[2] - c[1] * c[1];
+    if (!(detc > 0))
+      return false;
+    lnj = 0.5 * std::log(detc);
+    // per-side weights of the D terms: beta_j = (d lnJ / d ln r_j) / w_j, so that the
+    // volumetric pair forces are the gradient of a function of lnJ (1 for the full
+    // reference hexagon)
+    const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
+    // M^-1 g by Cramer (M symmetric)
+    double mg[3];
+    for (int u = 0; u < 3; ++u)
+    {
+      double A[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          A[i][j] = j == u ? g[i] : M[i][j];
+      mg[u] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) / det;
+    }
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
+        continue;
+      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
+      const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
+      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
+      const double w = first ? pw_a_[pk] : pw_b_[pk];
+      const double beta = dl / w;
+      (first ? beta_a_ : beta_b_)[pk] = beta;
+    }
+    return true;
+  }
+
+  // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family; what
+  // changed and why: docs/dem_pair_law.md). The volume change comes from geometry:
+  //  - full linked neighbourhood: least-squares deformation gradient against the
+  //    reference vectors (total form), with the trace closure (plane strain) or the
+  //    kinematic form (plane stress);
+  //  - partial neighbourhood in plane strain (free faces): the metric fitted to the
+  //    element's own pair lengths, dsm = 2G dlnJ / (3 - D (2 + c)), with the D terms
+  //    of its sides weighted by beta_j = (d lnJ / d ln r_j) / w_j so that they are
+  //    the gradient of a potential in lnJ (stable at free faces; the trace closure
+  //    or the least-squares volume there pump energy);
+  //  - otherwise, and on the step the measure changes: the pair-based closure
+  //    A / (3 - D (f + c)), which has an energy potential.
   void System::volume_closure_pass()
   {
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
+    const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
     const std::size_t n = e.size();
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_a_[k];
       const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
-      const bool full = nlinked_[k] >= 6 && det_r > 0.0;
-      double dsm, dszz;
-      if (full)
+      const std::uint8_t previous = e.volume_measure[k];
+      VolumeMeasure measure = VolumeMeasure::pairs;
+      double lnj = 0.0;
+      if (nlinked_[k] >= 6 && det_r > 0.0)
       {
         const double det_b = bxx_[k] * byy_[k] - bxy_[k] * byx_[k];
-        const double lnj = std::log(det_b / det_r);
-        if (e.full_prev[k])
+        lnj = std::log(det_b / det_r);
+        measure = VolumeMeasure::least_squares;
+      }
+      else if (plane_strain && nlinked_[k] >= 3 && metric_ln_j(k, lnj))
+        measure = VolumeMeasure::metric;
+      if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) && measure != VolumeMeasure::metric)
+        reset_side_weights(k);
+
+      double dsm, dszz;
+      if (measure != VolumeMeasure::pairs && previous == static_cast<std::uint8_t>(measure))
+      {
+        const double dvol = lnj - e.ln_j[k];
+        if (measure == VolumeMeasure::metric)
         {
-          const double dvol = lnj - e.ln_j[k];
+          dsm = two_g * dvol / (3.0 - D * (2.0 + mc_.c_zz));
+          dszz = mc_.c_zz * D * dsm;
+        }
+        else if (plane_strain)
+        {
+          // Trace closure: the trace of the trial sigma_hat = G^-1 S0 (new normals,
+          // no D terms; G the reference fabric) against the trace the last step
+          // left; the D terms add D dsm tr(G^-1 F). Consistent with the return,
+          // which keeps tr(sigma_hat) + sigma_zz: isochoric shear to gamma = 0.5
+          // keeps |sigma_m| < 1 % sigma_y (the kinematic form below: 40 %).
           dszz = mc_.dszz_coef * dvol;
-          if (prm.plane_state == PlaneState::plane_strain)
-          {
-            // Trace closure: the trace of the trial sigma_hat = G^-1 S0 (new normals,
-            // no D terms; G the reference fabric) against the trace the last step
-            // left; the D terms add D dsm tr(G^-1 F). Consistent with the return,
-            // which keeps tr(sigma_hat) + sigma_zz: isochoric shear to gamma = 0.5
-            // keeps |sigma_m| < 1 % sigma_y (the kinematic form below: 40 %).
-            const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
-            const double det = ga * gc - gb * gb;
-            const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
-            const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
-            const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
-            dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
-          }
-          else
-          {
-            // Kinematic form: A is the trace the pair kinematics add (G = I for a
-            // full neighbourhood, so tr(sigma_hat) = sum_j w_ij sigma_ij), f D dsm
-            // what the D terms add. In plane stress the trace closure above would
-            // also cancel the Newton's-third-law repair of the side mismatch that
-            // the sigma_zz = 0 correction leaves, and ratchets (hardening 290
-            // instead of 900 MPa in tension); this form passes tension and shear.
-            dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - A) / (f * D));
-          }
+          const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+          const double det = ga * gc - gb * gb;
+          const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
+          const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
+          const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
+          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
         }
         else
         {
-          dsm = A / (3.0 - D * (f + mc_.c_zz));
-          dszz = mc_.c_zz * D * dsm;
+          // Kinematic form: A is the trace the pair kinematics add (G = I for a
+          // full neighbourhood, so tr(sigma_hat) = sum_j w_ij sigma_ij), f D dsm
+          // what the D terms add. In plane stress the trace closure above would
+          // also cancel the Newton's-third-law repair of the side mismatch that
+          // the sigma_zz = 0 correction leaves, and ratchets (hardening 290
+          // instead of 900 MPa in tension); this form passes tension and shear.
+          dszz = mc_.dszz_coef * dvol;
+          dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - A) / (f * D));
         }
-        e.ln_j[k] = lnj;
       }
       else
       {
+        if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) || measure == VolumeMeasure::metric)
+          reset_side_weights(k); // the pair-based closure acts with uniform weights
         dsm = A / (3.0 - D * (f + mc_.c_zz));
         dszz = mc_.c_zz * D * dsm;
-        if (f > 0.0)
-          e.ln_j[k] += 2.0 / f * A / two_g;
       }
-      e.full_prev[k] = full ? 1 : 0;
+      if (measure != VolumeMeasure::pairs)
+        e.ln_j[k] = lnj;
+      else if (f > 0.0)
+        e.ln_j[k] += 2.0 / f * A / two_g;
+      // a metric element whose weights were just reset keeps the pair-based step;
+      // next step it continues with the metric closure
+      e.volume_measure[k] = static_cast<std::uint8_t>(measure);
       dsm_[k] = no_d ? 0.0 : dsm;
+      e.p_side[k] += D * dsm_[k];
       e.szz[k] += dszz;
+    }
+  }
+
+  void System::reset_side_weights(std::size_t k)
+  {
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk] = 1.0;
     }
   }
 
   void System::split_pass()
   {
     const std::size_t n = e.size();
-    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_, &m1_, &m2_})
+    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_})
       std::fill_n(v->begin(), n, 0.0);
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     const std::size_t np = p.size();
@@ -350,7 +469,7 @@ namespace dem
       const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
       const double inv_den = 1.0 / (two_g * (qa + qb));
       const double dr = dr_[k], du = du_[k];
-      const double da = D * dsm_[a], db = D * dsm_[b];
+      const double da = D * dsm_[a] * beta_a_[k], db = D * dsm_[b] * beta_b_[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
       // Newton's third law for the new totals (DESIGN.md 3.3)
       const double de_a = de0_[k] + qb * (db - da) * inv_den;
@@ -371,9 +490,6 @@ namespace dem
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
       sxx_[a] += wa * nx * ax, sxy_[a] += wa * nx * ay, syx_[a] += wa * ny * ax, syy_[a] += wa * ny * ay;
       sxx_[b] += wb * nx * bx, sxy_[b] += wb * nx * by, syx_[b] += wb * ny * bx, syy_[b] += wb * ny * by;
-      // side moments for the energy the return releases
-      m1_[a] += wa * sa, m2_[a] += wa * (sa * sa + ta * ta);
-      m1_[b] += wb * sb, m2_[b] += wb * (sb * sb + tb * tb);
     }
   }
 
@@ -489,15 +605,19 @@ namespace dem
         {
           // dissipation = drop of elastic_energy()'s element term under the side map
           // sigma <- a + b sigma, tau <- b tau (exact for the energy the observer reports)
-          const double f = fab_f_[k], m1 = m1_[k], m2 = m2_[k];
-          const double sm0 = (tsxx_[k] + tsyy_[k] + tszz_[k]) / 3.0, sm1 = (sxx + syy + szz) / 3.0;
-          const double p0 = c.lambda / c.K * sm0, p1 = c.lambda / c.K * sm1;
-          const double m1n = a * f + b * m1, m2n = a * a * f + 2.0 * a * b * m1 + b * b * m2;
-          const double e0 = (m2 - 2.0 * p0 * m1 + p0 * p0 * f + (tszz_[k] - p0) * (tszz_[k] - p0)) / (4.0 * c.G) +
-                            c.lambda * sm0 * sm0 / (2.0 * c.K * c.K);
-          const double e1 = (m2n - 2.0 * p1 * m1n + p1 * p1 * f + (szz - p1) * (szz - p1)) / (4.0 * c.G) +
-                            c.lambda * sm1 * sm1 / (2.0 * c.K * c.K);
+          auto trial = [this](std::size_t pk, bool first, double &sig, double &tau) {
+            sig = first ? p.s_ij[pk] : p.s_ji[pk];
+            tau = first ? p.t_ij[pk] : p.t_ji[pk];
+          };
+          auto mapped = [&](std::size_t pk, bool first, double &sig, double &tau) {
+            trial(pk, first, sig, tau);
+            sig = a + b * sig, tau *= b;
+          };
+          const double p0 = e.p_side[k], p1 = a + b * p0;
+          const double e0 = element_energy(k, tsxx_[k] + tsyy_[k], p0, tszz_[k], trial);
+          const double e1 = element_energy(k, sxx + syy, p1, szz, mapped);
           energy.plastic += e.volume0[k] * (e0 - e1);
+          e.p_side[k] = p1;
         }
       }
       e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
@@ -736,30 +856,56 @@ namespace dem
   // ((sigma_ij - P)^2 + tau_ij^2) / 4G per unit of weighted volume, the element its
   // out-of-plane and volumetric parts, P = (lambda/K) sigma_m; exact for uniform
   // states (3-D complementary energy s:s/4G + sigma_m^2/2K).
-  double System::elastic_energy() const
+  // Elastic energy density of element k's side springs and element terms, from the
+  // side values (sigma, tau) given by side(j) for each of its linked pairs, its
+  // volumetric part P and sigma_zz. Full neighbourhoods: P = (lambda/K) sigma_m
+  // from sigma_hat, element term s_zz and K parts of the 3-D complementary energy
+  // (exact for uniform states). Metric elements (free faces, plane strain): their
+  // potential, sides measured from beta_j P, element term (3 - D (2 + c)) P^2 / 4GD.
+  template <typename SideValues>
+  double System::element_energy(std::size_t k, double tr_hat, double P, double szz,
+                                const SideValues &side) const
   {
     const MaterialConstants &c = mc_;
-    Vec side(e.size(), 0.0);
-    for (std::size_t k = 0; k < p.size(); ++k)
+    const bool metric = e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::metric);
+    double vol, pz;
+    if (metric)
     {
-      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      vol = std::abs(c.D) < 1e-12 ? 0.0 : (3.0 - c.D * (2.0 + c.c_zz)) * P * P / c.D / (4.0 * c.G);
+      pz = c.c_zz * P;
+    }
+    else
+    {
+      const double sm = (tr_hat + szz) / 3.0;
+      P = c.lambda / c.K * sm;
+      vol = c.lambda * sm * sm / (2.0 * c.K * c.K);
+      pz = P;
+    }
+    double springs = 0.0;
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
         continue;
-      const int a = p.i[k], b = p.j[k];
-      const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
-      const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
-      const double sma = (e.sxx[a] + e.syy[a] + e.szz[a]) / 3.0 * c.lambda / c.K;
-      const double smb = (e.sxx[b] + e.syy[b] + e.szz[b]) / 3.0 * c.lambda / c.K;
-      side[a] += wa * ((p.s_ij[k] - sma) * (p.s_ij[k] - sma) + p.t_ij[k] * p.t_ij[k]);
-      side[b] += wb * ((p.s_ji[k] - smb) * (p.s_ji[k] - smb) + p.t_ji[k] * p.t_ji[k]);
+      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
+      const double w = first ? pw_a_[pk] : pw_b_[pk];
+      const double beta = metric ? (first ? beta_a_ : beta_b_)[pk] : 1.0;
+      double sig, tau;
+      side(pk, first, sig, tau);
+      springs += w * ((sig - beta * P) * (sig - beta * P) + tau * tau);
     }
+    return (springs + (szz - pz) * (szz - pz)) / (4.0 * c.G) + vol;
+  }
+
+  double System::elastic_energy() const
+  {
     double u = 0.0;
+    auto current = [this](std::size_t pk, bool first, double &sig, double &tau) {
+      sig = first ? p.s_ij[pk] : p.s_ji[pk];
+      tau = first ? p.t_ij[pk] : p.t_ji[pk];
+    };
     for (std::size_t k = 0; k < e.n_local; ++k)
-    {
-      const double sm = (e.sxx[k] + e.syy[k] + e.szz[k]) / 3.0;
-      const double P = c.lambda / c.K * sm;
-      const double dz = e.szz[k] - P;
-      u += e.volume0[k] * ((side[k] + dz * dz) / (4.0 * c.G) + c.lambda * sm * sm / (2.0 * c.K * c.K));
-    }
+      u += e.volume0[k] * element_energy(k, e.sxx[k] + e.syy[k], e.p_side[k], e.szz[k], current);
     return u;
   }
 

@@ -46,6 +46,14 @@ namespace dem
 
   MaterialConstants material_constants(const Material &m, PlaneState ps);
 
+  /// How an element's volume change is measured (stored per element).
+  enum class VolumeMeasure : std::uint8_t
+  {
+    pairs = 0,         ///< pair-based (kinematic closure)
+    least_squares = 1, ///< LS deformation gradient of a full neighbourhood
+    metric = 2         ///< metric fitted to own pair lengths (free faces, plane strain)
+  };
+
   class System
   {
   public:
@@ -94,9 +102,13 @@ namespace dem
   private:
     void kinematics_pass();
     void volume_closure_pass();
+    bool metric_ln_j(std::size_t k, double &lnj);
+    void reset_side_weights(std::size_t k);
     void split_pass();
     void return_pass();
     void correction_force_pass();
+    template <typename SideValues>
+    double element_energy(std::size_t k, double tr_hat, double P, double szz, const SideValues &side) const;
     double correct_side(int el, double nx, double ny, double &sig, double &tau) const;
     void apply_boundary_velocities(double t);
     void half_kick(double h);
@@ -111,9 +123,11 @@ namespace dem
     // scratch per element
     Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
     Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
-    Vec dsm_, map_a_, map_b_, m1_, m2_, jr_;
+    Vec dsm_, map_a_, map_b_, jr_;
     Vec pw_a_, pw_b_; // Eq. 1 weights of the two ends of each pair
     Vec pc_;          // critical damping coefficient of each pair
+    Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
+    std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
     std::vector<int> nlinked_;
     Vec fx_old_, fy_old_;

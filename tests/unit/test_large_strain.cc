@@ -193,3 +193,52 @@ TEST(LargeStrain, FreeFacesPumpNoEnergy)
     EXPECT_NEAR(late / early, 1.0, 1e-3);
   }
 }
+
+TEST(LargeStrain, FreeFacesCarryLittleSpuriousPressureInIsochoricFlow)
+{
+  // A free 24 x 24 block driven through isochoric pure shear to gamma = 0.1, plastic.
+  // Plane strain, pair-based closure on free-face elements: 220 MPa (0.61 sigma_y) in
+  // the top row, 94 MPa in the side column; the metric closure: 21 and 42 MPa.
+  // Bound 0.15 sigma_y: a regression guard at ~1.3x the measured worst face value,
+  // well below the welding threshold p0 = sigma_y; interior below 1 % sigma_y. The
+  // 3 x 3 elements at each corner are excluded (reported; corners with 2 links use
+  // the pair-based closure: 95 MPa).
+  for (auto ps : {dem::PlaneState::plane_strain, dem::PlaneState::plane_stress})
+  {
+    dem::System s;
+    test::make_lattice(s, 24, 24, false, false, test::bronze(), ps);
+    const double cx = 12e-6, cy = 10e-6;
+    const int n = 2000;
+    for (int it = 1; it <= n; ++it)
+    {
+      const double dg = 0.1 / n;
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+      {
+        const double X = s.e.x[k] - cx, Y = s.e.y[k] - cy;
+        const double nx = X * std::exp(0.5 * dg), ny = Y * std::exp(-0.5 * dg);
+        s.e.dx[k] = nx - X, s.e.dy[k] = ny - Y, s.e.dtheta[k] = 0;
+        s.e.x[k] = cx + nx, s.e.y[k] = cy + ny;
+      }
+      s.compute_forces();
+    }
+    double face = 0, inner = 0, corner = 0;
+    for (std::size_t r = 0; r < 24; ++r)
+      for (std::size_t c = 0; c < 24; ++c)
+      {
+        const std::size_t k = r * 24 + c;
+        const double sm = std::abs(s.e.sxx[k] + s.e.syy[k] + s.e.szz[k]) / 3.0;
+        const bool near_corner = (r < 3 || r > 20) && (c < 3 || c > 20);
+        if (near_corner)
+          corner = std::max(corner, sm); // reported, not asserted: corners concentrate stress
+        else if (r == 0 || r == 23 || c == 0 || c == 23)
+          face = std::max(face, sm);
+        else if (r >= 4 && r < 20 && c >= 4 && c < 20)
+          inner = std::max(inner, sm);
+      }
+    std::printf("%s: max |sigma_m| face elements %.3g MPa, interior %.3g MPa, corners %.3g MPa\n",
+                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", face / 1e6,
+                inner / 1e6, corner / 1e6);
+    EXPECT_LT(face, 0.15 * 360e6);
+    EXPECT_LT(inner, 0.01 * 360e6);
+  }
+}
