@@ -19,7 +19,7 @@ namespace app
                 "set title '" + title + "'\nset xlabel 'axial strain (interior, log)'\n"
                 "set ylabel 'stress (MPa)'\n"
                 "plot '" + csv + "' every ::1 using 2:($3/1e6) with lines lw 2 title 'interior axial stress', "
-                "'' every ::1 using 2:($9/1e6) with lines lw 1 title 'section force / current width', "
+                "'' every ::1 using 2:($9/1e6) with lines lw 1 title 'section force / current area', "
                 "'' every ::1 using 2:($7/1e6) with lines dt 2 title 'equivalent stress'\n");
     const int rc = std::system(("gnuplot '" + script + "' > /dev/null 2>&1").c_str());
     std::remove(script.c_str());
