@@ -145,7 +145,7 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
       v->assign(np, 0.0);
     for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &jr_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
     update_topology();
@@ -508,6 +508,7 @@ namespace dem
     {
       map_a_[k] = 0.0;
       map_b_[k] = 1.0;
+      p_trial_[k] = e.p_side[k];
       if (nlinked_[k] == 0)
       {
         e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
@@ -551,7 +552,7 @@ namespace dem
       const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
       if (material.plasticity)
       {
-        double a = 0.0, b = 1.0, ep = e.eps_p[k];
+        double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;
         for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)
         {
           const double seq = von_mises(sxx, syy, sxy, szz);
@@ -591,6 +592,7 @@ namespace dem
           const double dez = -szz / (c.lambda + 2.0 * c.G);
           const double add = c.lambda * dez;
           a += add;
+          padd += add; // an elastic eps_zz change: the volumetric part P moves with it
           sxx += add * Pxx;
           syy += add * Pyy;
           sxy += add * Pxy;
@@ -603,20 +605,17 @@ namespace dem
         map_b_[k] = b;
         if (a != 0.0 || b != 1.0)
         {
-          // dissipation = drop of elastic_energy()'s element term under the side map
-          // sigma <- a + b sigma, tau <- b tau (exact for the energy the observer reports)
-          auto trial = [this](std::size_t pk, bool first, double &sig, double &tau) {
-            sig = first ? p.s_ij[pk] : p.s_ji[pk];
-            tau = first ? p.t_ij[pk] : p.t_ji[pk];
-          };
-          auto mapped = [&](std::size_t pk, bool first, double &sig, double &tau) {
-            trial(pk, first, sig, tau);
-            sig = a + b * sig, tau *= b;
-          };
-          const double p0 = e.p_side[k], p1 = a + b * p0;
-          const double e0 = element_energy(k, tsxx_[k] + tsyy_[k], p0, tszz_[k], trial);
-          const double e1 = element_energy(k, sxx + syy, p1, szz, mapped);
-          energy.plastic += e.volume0[k] * (e0 - e1);
+          // dissipation = drop of elastic_energy() under the maps: the element terms
+          // here, the pair springs in correction_force_pass
+          // the radial return is isochoric: in plane strain it leaves the volumetric
+          // part P = lambda tr(eps_e) of the sides alone and scales their spring parts;
+          // in plane stress the trial carries the plastic area change into P and the
+          // sigma_zz correction takes part of it back, so P is re-anchored at its
+          // continuum value (lambda / K) sigma_m
+          const double p0 = e.p_side[k];
+          const double p1 = plane_stress ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
+          energy.plastic += e.volume0[k] * (volumetric_energy_density(k, p0, tszz_[k]) -
+                                            volumetric_energy_density(k, p1, szz));
           e.p_side[k] = p1;
         }
       }
@@ -664,8 +663,22 @@ namespace dem
       const int a = p.i[k], b = p.j[k];
       const double nx = p.nx[k], ny = p.ny[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+      const bool mapped = map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
+      const double spring0 =
+        mapped ? pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]) : 0.0;
       p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
       p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
+      if (mapped)
+      {
+        // dissipation: the springs' share of the energy the returns release, and the
+        // energy the next split will remove by equalising the two sides (Newton's
+        // third law for the new totals: springs in series brought to one stress at
+        // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
+        const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+        const double ds = sa - sb, dt = ta - tb;
+        energy.plastic += spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) +
+                          aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
+      }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
 
       double area = p.area0[k] * p.weight[k];
@@ -856,56 +869,39 @@ namespace dem
   // ((sigma_ij - P)^2 + tau_ij^2) / 4G per unit of weighted volume, the element its
   // out-of-plane and volumetric parts, P = (lambda/K) sigma_m; exact for uniform
   // states (3-D complementary energy s:s/4G + sigma_m^2/2K).
-  // Elastic energy density of element k's side springs and element terms, from the
-  // side values (sigma, tau) given by side(j) for each of its linked pairs, its
-  // volumetric part P and sigma_zz. Full neighbourhoods: P = (lambda/K) sigma_m
-  // from sigma_hat, element term s_zz and K parts of the 3-D complementary energy
-  // (exact for uniform states). Metric elements (free faces, plane strain): their
-  // potential, sides measured from beta_j P, element term (3 - D (2 + c)) P^2 / 4GD.
-  template <typename SideValues>
-  double System::element_energy(std::size_t k, double tr_hat, double P, double szz,
-                                const SideValues &side) const
+  // The exact potential of the pair-based closure, used for every element: a
+  // pair's springs are measured from the volumetric part its sides carry after
+  // Newton's third law, the arm-weighted mean of both ends' beta P; each element
+  // holds (3 - D (f + c)) P^2 / 4GD (f = 2 for least-squares and metric elements)
+  // and (sigma_zz - c P)^2 / 4G.
+  double System::pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb,
+                                    double pa, double pb) const
+  {
+    const double qa = p.q_ij[k], qb = p.q_ji[k];
+    const double pbar = (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb);
+    const double da = sa - pbar, db = sb - pbar;
+    return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
+            e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) / (4.0 * mc_.G);
+  }
+
+  double System::volumetric_energy_density(std::size_t k, double P, double szz) const
   {
     const MaterialConstants &c = mc_;
-    const bool metric = e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::metric);
-    double vol, pz;
-    if (metric)
-    {
-      vol = std::abs(c.D) < 1e-12 ? 0.0 : (3.0 - c.D * (2.0 + c.c_zz)) * P * P / c.D / (4.0 * c.G);
-      pz = c.c_zz * P;
-    }
-    else
-    {
-      const double sm = (tr_hat + szz) / 3.0;
-      P = c.lambda / c.K * sm;
-      vol = c.lambda * sm * sm / (2.0 * c.K * c.K);
-      pz = P;
-    }
-    double springs = 0.0;
-    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
-    {
-      const std::size_t pk = elem_pairs_[q];
-      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
-        continue;
-      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      const double w = first ? pw_a_[pk] : pw_b_[pk];
-      const double beta = metric ? (first ? beta_a_ : beta_b_)[pk] : 1.0;
-      double sig, tau;
-      side(pk, first, sig, tau);
-      springs += w * ((sig - beta * P) * (sig - beta * P) + tau * tau);
-    }
-    return (springs + (szz - pz) * (szz - pz)) / (4.0 * c.G) + vol;
+    const double f = e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::pairs) ? fab_f_[k] : 2.0;
+    const double vol = std::abs(c.D) < 1e-12 ? 0.0 : (3.0 - c.D * (f + c.c_zz)) * P * P / c.D;
+    const double z = szz - c.c_zz * P;
+    return (vol + z * z) / (4.0 * c.G);
   }
 
   double System::elastic_energy() const
   {
     double u = 0.0;
-    auto current = [this](std::size_t pk, bool first, double &sig, double &tau) {
-      sig = first ? p.s_ij[pk] : p.s_ji[pk];
-      tau = first ? p.t_ij[pk] : p.t_ji[pk];
-    };
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.stage[k] == static_cast<std::uint8_t>(PairStage::linked))
+        u += pair_spring_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
+                                e.p_side[p.j[k]]);
     for (std::size_t k = 0; k < e.n_local; ++k)
-      u += e.volume0[k] * element_energy(k, e.sxx[k] + e.syy[k], e.p_side[k], e.szz[k], current);
+      u += e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
     return u;
   }
 

@@ -107,8 +107,9 @@ namespace dem
     void split_pass();
     void return_pass();
     void correction_force_pass();
-    template <typename SideValues>
-    double element_energy(std::size_t k, double tr_hat, double P, double szz, const SideValues &side) const;
+    double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
+                              double pb) const;
+    double volumetric_energy_density(std::size_t k, double P, double szz) const;
     double correct_side(int el, double nx, double ny, double &sig, double &tau) const;
     void apply_boundary_velocities(double t);
     void half_kick(double h);
@@ -123,7 +124,7 @@ namespace dem
     // scratch per element
     Vec acc_a_, fab_f_, bxx_, bxy_, byx_, byy_, rxx_, rxy_, ryy_;
     Vec sxx_, sxy_, syx_, syy_, fxx_, fxy_, fyy_, gxx_, gxy_, gyy_;
-    Vec dsm_, map_a_, map_b_, jr_;
+    Vec dsm_, map_a_, map_b_, jr_, p_trial_;
     Vec pw_a_, pw_b_; // Eq. 1 weights of the two ends of each pair
     Vec pc_;          // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)

@@ -92,13 +92,10 @@ TEST(Energy, UndampedElasticFreeVibrationConservesEnergy)
                 name(ps), steps, steps * s.dt() * s.constants().c_p / s.prm.element_size, e0, worst,
                 worst_w, worst_p, r.kinetic, r.elastic);
     // issue 2: undamped elastic energy conserved within 0.1 % at every sampled step
-    // KNOWN GAP (issue 2 open): elastic_energy() is exact for uniform states only;
-    // in plane strain a 30 x 30 free block measures 2.0e-3 (falls ~1/n with size).
-    // Asserted with FDC_KNOWN_GAPS=1 in the environment.
-    if (ps == dem::PlaneState::plane_strain && !std::getenv("FDC_KNOWN_GAPS"))
-      std::printf("KNOWN GAP plane strain: max |E - E0| / E0 = %.3g (limit 1e-3)\n", worst);
-    else
-      EXPECT_LT(worst, 1e-3) << name(ps);
+    // issue 2: within 0.1 % over 1e4 steps (measured 1.8e-4 plane stress, 2.1e-4 plane
+    // strain; the kinetic energy minus the work of the internal forces, 1.5e-4, is the
+    // Verlet floor)
+    EXPECT_LT(worst, 1e-3) << name(ps);
     // pair forces are equal and opposite to the last bit, so the total momentum only
     // collects round-off: ~1e4 steps x ~1e-16 relative
     EXPECT_LT(worst_p, 1e-12) << name(ps);
@@ -131,7 +128,10 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
                 name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic,
                 e.damping, rel, worst, e.plastic / e.external, res.summary.steps);
     // issue 2: the balance closes within 1 % of the external work
-    // KNOWN GAP (issue 2 open): plane strain closes to 1.0 %, plane stress to 0.5 %.
+    // KNOWN GAP (issue 2 open): plane strain closes to 1.2 %, plane stress to 0.9 %.
+    // With the pair-based closure everywhere both close to 0.2 %: the rest is the work
+    // the geometric closures' D terms do on the pair-based volume at finite plastic
+    // strain (the price of the spurious-pressure fix; docs/dem_pair_law.md).
     if (ps == dem::PlaneState::plane_strain && !std::getenv("FDC_KNOWN_GAPS"))
       std::printf("KNOWN GAP plane strain: |balance| / |external| = %.3g (limit 0.01)\n", rel);
     else
