@@ -144,8 +144,8 @@ namespace dem
     const std::size_t n = e.size(), np = p.size();
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
       v->assign(np, 0.0);
-    for (Vec *v : {&acc_a_, &fab_f_, &bxx_, &bxy_, &byx_, &byy_, &rxx_, &rxy_, &ryy_, &sxx_, &sxy_,
-                   &syx_, &syy_, &fxx_, &fxy_, &fyy_, &gxx_, &gxy_, &gyy_, &jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
+    acc_.assign(n, ElementAccumulators{});
+    for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_, &jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
                    &tsxy_, &tszz_, &fx_old_, &fy_old_})
       v->assign(n, 0.0);
     update_topology();
@@ -211,9 +211,7 @@ namespace dem
   void System::kinematics_pass()
   {
     const std::size_t n = e.size();
-    std::fill_n(acc_a_.begin(), n, 0.0);
-    for (Vec *v : {&bxx_, &bxy_, &byx_, &byy_, &sxx_, &sxy_, &syx_, &syy_, &fxx_, &fxy_, &fyy_})
-      std::fill_n(v->begin(), n, 0.0);
+    std::fill_n(acc_.begin(), n, ElementAccumulators{});
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
@@ -259,20 +257,20 @@ namespace dem
           const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
           const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
           const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
-          sxx_[a] += wa * nxn * ax, sxy_[a] += wa * nxn * ay, syx_[a] += wa * nyn * ax, syy_[a] += wa * nyn * ay;
-          sxx_[b] += wb * nxn * bx, sxy_[b] += wb * nxn * by, syx_[b] += wb * nyn * bx, syy_[b] += wb * nyn * by;
+          acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax, acc_[a].syy += wa * nyn * ay;
+          acc_[b].sxx += wb * nxn * bx, acc_[b].sxy += wb * nxn * by, acc_[b].syx += wb * nyn * bx, acc_[b].syy += wb * nyn * by;
         }
         dg0_[k] = dg_a;
         const double nn_xx = nxn * nxn, nn_xy = nxn * nyn, nn_yy = nyn * nyn;
-        fxx_[a] += wa * nn_xx, fxy_[a] += wa * nn_xy, fyy_[a] += wa * nn_yy;
-        fxx_[b] += wb * nn_xx, fxy_[b] += wb * nn_xy, fyy_[b] += wb * nn_yy;
+        acc_[a].fxx += wa * nn_xx, acc_[a].fxy += wa * nn_xy, acc_[a].fyy += wa * nn_yy;
+        acc_[b].fxx += wb * nn_xx, acc_[b].fxy += wb * nn_xy, acc_[b].fyy += wb * nn_yy;
       }
-      acc_a_[a] += wa * eps;
-      acc_a_[b] += wb * eps;
+      acc_[a].a += wa * eps;
+      acc_[b].a += wb * eps;
       const double X = p.xref[k], Y = p.yref[k];
       const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
-      bxx_[a] += bxx, bxy_[a] += bxy, byx_[a] += byx, byy_[a] += byy;
-      bxx_[b] += bxx, bxy_[b] += bxy, byx_[b] += byx, byy_[b] += byy;
+      acc_[a].bxx += bxx, acc_[a].bxy += bxy, acc_[a].byx += byx, acc_[a].byy += byy;
+      acc_[b].bxx += bxx, acc_[b].bxy += bxy, acc_[b].byx += byx, acc_[b].byy += byy;
     }
   }
 
@@ -371,14 +369,14 @@ namespace dem
     const std::size_t n = e.size();
     for (std::size_t k = 0; k < n; ++k)
     {
-      const double f = fab_f_[k], A = acc_a_[k];
+      const double f = fab_f_[k], A = acc_[k].a;
       const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
       const std::uint8_t previous = e.volume_measure[k];
       VolumeMeasure measure = VolumeMeasure::pairs;
       double lnj = 0.0;
       if (nlinked_[k] >= 6 && det_r > 0.0)
       {
-        const double det_b = bxx_[k] * byy_[k] - bxy_[k] * byx_[k];
+        const double det_b = acc_[k].bxx * acc_[k].byy - acc_[k].bxy * acc_[k].byx;
         lnj = std::log(det_b / det_r);
         measure = VolumeMeasure::least_squares;
       }
@@ -406,8 +404,8 @@ namespace dem
           dszz = mc_.dszz_coef * dvol;
           const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
           const double det = ga * gc - gb * gb;
-          const double tr0 = (gc * sxx_[k] - gb * syx_[k] - gb * sxy_[k] + ga * syy_[k]) / det;
-          const double cd = (gc * fxx_[k] - 2.0 * gb * fxy_[k] + ga * fyy_[k]) / det;
+          const double tr0 = (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
+          const double cd = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
           const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
           dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
         }
@@ -455,8 +453,8 @@ namespace dem
   void System::split_pass()
   {
     const std::size_t n = e.size();
-    for (Vec *v : {&sxx_, &sxy_, &syx_, &syy_})
-      std::fill_n(v->begin(), n, 0.0);
+    for (std::size_t k = 0; k < n; ++k)
+      acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     const std::size_t np = p.size();
     for (std::size_t k = 0; k < np; ++k)
@@ -488,8 +486,8 @@ namespace dem
       // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
       const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
-      sxx_[a] += wa * nx * ax, sxy_[a] += wa * nx * ay, syx_[a] += wa * ny * ax, syy_[a] += wa * ny * ay;
-      sxx_[b] += wb * nx * bx, sxy_[b] += wb * nx * by, syx_[b] += wb * ny * bx, syy_[b] += wb * ny * by;
+      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax, acc_[a].syy += wa * ny * ay;
+      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx, acc_[b].syy += wb * ny * by;
     }
   }
 
@@ -539,16 +537,16 @@ namespace dem
         const double il = l1 > 0.1 ? 1.0 / l1 : 0.0;
         ixx = il * vx * vx, ixy = il * vx * vy, iyy = il * vy * vy;
       }
-      double sxx = ixx * sxx_[k] + ixy * syx_[k];
-      double syy = ixy * sxy_[k] + iyy * syy_[k];
-      double sxy = 0.5 * ((ixx * sxy_[k] + ixy * syy_[k]) + (ixy * sxx_[k] + iyy * syx_[k]));
+      double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
+      double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
+      double sxy = 0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
       double szz = e.szz[k];
       tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
       // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
       // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
-      const double pxx = ixx * fxx_[k] + ixy * fxy_[k];
-      const double pyy = ixy * fxy_[k] + iyy * fyy_[k];
-      const double pxy = 0.5 * ((ixx * fxy_[k] + ixy * fyy_[k]) + (ixy * fxx_[k] + iyy * fxy_[k]));
+      const double pxx = ixx * acc_[k].fxx + ixy * acc_[k].fxy;
+      const double pyy = ixy * acc_[k].fxy + iyy * acc_[k].fyy;
+      const double pxy = 0.5 * ((ixx * acc_[k].fxy + ixy * acc_[k].fyy) + (ixy * acc_[k].fxx + iyy * acc_[k].fxy));
       const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
       if (material.plasticity)
       {
