@@ -35,3 +35,13 @@ add_test(NAME dt_above_bound_refused
 
 # Benchmarks (not tests): tests/bench
 add_subdirectory(bench)
+
+# Command line: --print-parameters (prm and json) and determinism of a run.
+add_test(NAME print_parameters_prm COMMAND ${SPEC} --print-parameters)
+set_tests_properties(print_parameters_prm PROPERTIES
+  PASS_REGULAR_EXPRESSION "set Poisson ratio +=.*0.295")
+add_test(NAME print_parameters_json COMMAND ${SPEC} --print-parameters=json)
+set_tests_properties(print_parameters_json PROPERTIES PASS_REGULAR_EXPRESSION "pattern_description")
+add_test(NAME specimen_test_deterministic
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DPRM=${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_det -P ${SCENE}/deterministic.cmake)
