@@ -37,14 +37,15 @@ namespace dem
 
   namespace
   {
-    // atan2(s, c) for the small rotation of a pair in one step: series to x^7
-    // (relative error < 1e-17 below |x| = 1e-2), atan2 otherwise.
+    // atan2(s, c) of two unit vectors for the small rotation of a pair in one step:
+    // asin(s) by its series to s^9 without a division (relative error < 1e-21 below
+    // |s| = 1e-2), atan2 otherwise.
     inline double small_angle(double s, double c)
     {
-      if (c > 0.0 && std::abs(s) < 1e-2 * c)
+      if (c > 0.0 && std::abs(s) < 1e-2)
       {
-        const double x = s / c, x2 = x * x;
-        return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0))));
+        const double s2 = s * s;
+        return s * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
       }
       return std::atan2(s, c);
     }
@@ -142,7 +143,7 @@ namespace dem
     }
 
     const std::size_t n = e.size(), np = p.size();
-    for (Vec *v : {&dr_, &du_, &de0_, &dg0_})
+    for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_, &jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
@@ -245,14 +246,17 @@ namespace dem
       // the current fabric F
       {
         const double inv_den = 1.0 / (two_g * qsum);
+        inv_den_[k] = inv_den;
+        mid_[k] = mid;
         const double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
         const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
         const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
         de0_[k] = de_a;
         if (trace_closure)
         {
-          const double de_b = (dr - qa * de_a) / qb;
-          const double dg_b = (du_[k] - qa * dg_a) / qb;
+          // the closed form for the j side (same denominator: no division by q_ji)
+          const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
+          const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
           const double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
           const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
           const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
@@ -463,17 +467,17 @@ namespace dem
         continue;
       const int a = p.i[k], b = p.j[k];
       const double q0a = p.q_ij[k], q0b = p.q_ji[k];
-      const double mid = 1.0 + 0.5 * dr_[k] / (q0a + q0b);
+      const double mid = mid_[k];
       const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
-      const double inv_den = 1.0 / (two_g * (qa + qb));
+      const double inv_den = inv_den_[k];
       const double dr = dr_[k], du = du_[k];
       const double da = D * dsm_[a] * beta_a_[k], db = D * dsm_[b] * beta_b_[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
       // Newton's third law for the new totals (DESIGN.md 3.3)
       const double de_a = de0_[k] + qb * (db - da) * inv_den;
-      const double de_b = (dr - qa * de_a) / qb;
+      const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
       const double dg_a = dg0_[k];
-      const double dg_b = (du - qa * dg_a) / qb;
+      const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
       sa += two_g * de_a + da;
       sb += two_g * de_b + db;
       ta += two_g * dg_a;

@@ -120,7 +120,7 @@ namespace dem
     double dt_ = 0.0;
 
     // scratch per pair
-    Vec dr_, du_, de0_, dg0_;
+    Vec dr_, du_, de0_, dg0_, inv_den_, mid_;
     // scratch per element
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane strain)
