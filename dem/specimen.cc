@@ -250,13 +250,13 @@ namespace dem
     os << std::setprecision(10);
     os << "time_s,strain,stress_Pa,lateral_strain,plastic_strain,sigma_zz_Pa,sigma_eq_Pa,"
           "section_stress_nominal_Pa,section_stress_true_Pa,kinetic_J,elastic_J,plastic_J,"
-          "damping_J,external_work_J,energy_balance_J,lateral_stress_Pa\n";
+          "damping_J,external_work_J,energy_balance_J,lateral_stress_Pa,closure_work_J\n";
     for (const auto &r : rows)
       os << r.time << ',' << r.strain << ',' << r.stress << ',' << r.lateral_strain << ','
          << r.eps_p << ',' << r.szz << ',' << r.seq << ',' << r.section_nominal << ','
          << r.section_true << ',' << r.energy.kinetic << ',' << r.energy.elastic << ','
          << r.energy.plastic << ',' << r.energy.damping << ',' << r.energy.external << ','
-         << r.energy.balance() << ',' << r.lateral_stress << '\n';
+         << r.energy.balance() << ',' << r.lateral_stress << ',' << r.energy.closure << '\n';
     return os.str();
   }
 

@@ -440,7 +440,18 @@ namespace dem
       // next step it continues with the metric closure
       e.volume_measure[k] = static_cast<std::uint8_t>(measure);
       dsm_[k] = no_d ? 0.0 : dsm;
+      const double p_old = e.p_side[k];
       e.p_side[k] += D * dsm_[k];
+      if (measure == VolumeMeasure::least_squares && !no_d)
+      {
+        // diagnostic: work the D terms do on the pair-based volume (A / 2G) minus the
+        // change of the volumetric energy they are booked under; zero for the
+        // pair-based and metric closures, which have a potential
+        const double pm = 0.5 * (p_old + e.p_side[k]);
+        const double cv = (3.0 - D * (2.0 + mc_.c_zz)) / (4.0 * mc_.G * D);
+        energy.closure += e.volume0[k] * (pm * A / two_g -
+                                          cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
+      }
       e.szz[k] += dszz;
     }
   }
@@ -913,6 +924,7 @@ namespace dem
     r.kinetic = kinetic_energy();
     r.elastic = elastic_energy();
     r.plastic = energy.plastic;
+    r.closure = energy.closure;
     r.damping = energy.damping;
     r.external = energy.external;
     return r;

@@ -24,11 +24,14 @@ namespace dem
     double plastic = 0.0;  // dissipated by plastic flow
     double damping = 0.0;  // dissipated by pair damping
     double external = 0.0; // work done on the system by boundary groups
+    /// Diagnostic, not in the balance: work of the geometric mean-stress closure's D
+    /// terms not stored in the volumetric energy (docs/dem_pair_law.md, item 6)
+    double closure = 0.0;
   };
 
   struct EnergyReport
   {
-    double kinetic = 0, elastic = 0, plastic = 0, damping = 0, external = 0;
+    double kinetic = 0, elastic = 0, plastic = 0, damping = 0, external = 0, closure = 0;
     double balance() const { return kinetic + elastic + plastic + damping - external; }
   };
 

@@ -124,14 +124,16 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
     const double rel = std::abs(e.balance()) / std::abs(e.external);
     std::printf("[ energy  ] %s: interior strain %.4f, external %.4e J: kin %.3e el %.3e pl %.3e damp %.3e, "
                 "|balance| / |external| = %.3e (worst over rows with W > 0: %.3e), "
-                "plastic / external = %.3f, %zu steps\n",
+                "plastic / external = %.3f, %zu steps; closure work (diagnostic) %.3e = %.3g of the work\n",
                 name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic,
-                e.damping, rel, worst, e.plastic / e.external, res.summary.steps);
+                e.damping, rel, worst, e.plastic / e.external, res.summary.steps, e.closure,
+                e.closure / e.external);
     // issue 2: the balance closes within 1 % of the external work
     // KNOWN GAP (issue 2 open): plane strain closes to 1.2 %, plane stress to 0.9 %.
     // With the pair-based closure everywhere both close to 0.2 %: the rest is the work
     // the geometric closures' D terms do on the pair-based volume at finite plastic
-    // strain (the price of the spurious-pressure fix; docs/dem_pair_law.md).
+    // strain, measured by the closure-work diagnostic (1.28 % plane strain, 0.75 %
+    // plane stress; the price of the spurious-pressure fix; docs/dem_pair_law.md).
     if (ps == dem::PlaneState::plane_strain && !std::getenv("FDC_KNOWN_GAPS"))
       std::printf("KNOWN GAP plane strain: |balance| / |external| = %.3g (limit 0.01)\n", rel);
     else
