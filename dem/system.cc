@@ -157,6 +157,11 @@ namespace dem
         for (std::size_t k : g.members)
           g.platen_mass += e.mass[k];
       }
+    // velocity Verlet needs the forces of the initial state (applied loads, reactions)
+    std::fill(e.dx.begin(), e.dx.end(), 0.0);
+    std::fill(e.dy.begin(), e.dy.end(), 0.0);
+    std::fill(e.dtheta.begin(), e.dtheta.end(), 0.0);
+    compute_forces();
   }
 
   // ---------------------------------------------------------------- pair passes
