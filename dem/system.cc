@@ -50,6 +50,26 @@ namespace dem
       return std::atan2(s, c);
     }
 
+    inline double det3(const double A[3][3])
+    {
+      return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+             A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+             A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    }
+
+    // x = M^-1 b by Cramer's rule, given det(M)
+    inline void solve3(const double M[3][3], const double b[3], double det, double x[3])
+    {
+      for (int u = 0; u < 3; ++u)
+      {
+        double A[3][3];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            A[i][j] = j == u ? b[i] : M[i][j];
+        x[u] = det3(A) / det;
+      }
+    }
+
     inline double von_mises(double sxx, double syy, double sxy, double szz)
     {
       const double m = (sxx + syy + szz) / 3.0;
@@ -308,22 +328,12 @@ namespace dem
     }
     if (count < 3)
       return false;
-    const double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
-                       M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-                       M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    const double det = det3(M);
     const double scale = M[0][0] + M[1][1] + M[2][2];
     if (std::abs(det) < 1e-6 * scale * scale * scale)
       return false;
     double c[3];
-    for (int u = 0; u < 3; ++u)
-    {
-      double A[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          A[i][j] = j == u ? rhs[i] : M[i][j];
-      c[u] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-              A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) / det;
-    }
+    solve3(M, rhs, det, c);
     const double detc = c[0] * c[2] - c[1] * c[1];
     if (!(detc > 0))
       return false;
@@ -332,17 +342,8 @@ namespace dem
     // volumetric pair forces are the gradient of a function of lnJ (1 for the full
     // reference hexagon)
     const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
-    // M^-1 g by Cramer (M symmetric)
     double mg[3];
-    for (int u = 0; u < 3; ++u)
-    {
-      double A[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          A[i][j] = j == u ? g[i] : M[i][j];
-      mg[u] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) / det;
-    }
+    solve3(M, g, det, mg);
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
