@@ -15,13 +15,15 @@
 
 int main(int argc, char **argv)
 {
-  auto declare = [](dealii::ParameterHandler &prm) {
+  auto declare = [](dealii::ParameterHandler &prm)
+  {
     app::declare_material(prm);
     app::declare_dem(prm);
     app::declare_specimen(prm);
     app::declare_output(prm);
   };
-  auto run = [](dealii::ParameterHandler &prm) -> int {
+  auto run = [](dealii::ParameterHandler &prm) -> int
+  {
     // parse everything first: a bad value stops the program before anything is written
     const dem::Material mat = app::parse_material(prm);
     const dem::DEMParameters dem_prm = app::parse_dem(prm);
@@ -35,14 +37,17 @@ int main(int argc, char **argv)
                 100 * sp.final_strain, sp.strain_rate);
     const auto t0 = std::chrono::steady_clock::now();
     double last_print = -1.0;
-    auto progress = [&](double f, const dem::SpecimenRow &r) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto progress = [&](double f, const dem::SpecimenRow &r)
+    {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (wall - last_print < 2.0 && f < 1.0)
         return;
       last_print = wall;
       const double eta = f > 0 ? wall * (1 - f) / f : 0;
-      std::printf("  %5.1f %%  strain %.4f  stress %8.2f MPa  eps_p %.4f  wall %6.1f s  ETA %6.1f s\n",
-                  100 * f, r.strain, r.stress / 1e6, r.eps_p, wall, eta);
+      std::printf(
+          "  %5.1f %%  strain %.4f  stress %8.2f MPa  eps_p %.4f  wall %6.1f s  ETA %6.1f s\n",
+          100 * f, r.strain, r.stress / 1e6, r.eps_p, wall, eta);
       std::fflush(stdout);
     };
     const dem::SpecimenResult res = dem::run_specimen(mat, dem_prm, sp, progress);
@@ -52,9 +57,10 @@ int main(int argc, char **argv)
     dem::write_file_atomic(out.directory + "/summary.json",
                            dem::specimen_summary_json(res.summary, mat, dem_prm, sp));
     const auto &s = res.summary;
-    std::printf("\nsummary (interior elements; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g MPa)\n",
-                mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
-                mat.hardening_modulus / 1e6);
+    std::printf(
+        "\nsummary (interior elements; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g MPa)\n",
+        mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
+        mat.hardening_modulus / 1e6);
     if (pe)
       std::printf("  plane-strain modulus %.4g GPa, in-plane Poisson ratio %.4f\n",
                   s.plane_strain_modulus / 1e9, s.in_plane_poisson_ratio);
@@ -71,7 +77,8 @@ int main(int argc, char **argv)
     {
       const std::string png = out.directory + "/stress_strain.png";
       if (app::plot_stress_strain(out.directory + "/stress_strain.csv", png,
-                                  std::string("DEM specimen, ") + (pe ? "plane strain" : "plane stress")))
+                                  std::string("DEM specimen, ") +
+                                      (pe ? "plane strain" : "plane stress")))
         std::printf("  picture: %s\n", png.c_str());
       else
         std::printf("  (no picture: gnuplot not found)\n");

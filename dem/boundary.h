@@ -23,11 +23,11 @@ namespace dem
     std::string name;
     GroupKind kind = GroupKind::kinematic;
     bool fix_x = true, fix_y = true, fix_rotation = true;
-    double vx = 0.0, vy = 0.0;         // m/s (kinematic)
-    double fx = 0.0, fy = 0.0;         // N per element (force)
-    double fy_total = 0.0;             // N (platen)
-    double ramp_time = 0.0;            // s
-    std::vector<std::size_t> members;  // local element indices
+    double vx = 0.0, vy = 0.0;        // m/s (kinematic)
+    double fx = 0.0, fy = 0.0;        // N per element (force)
+    double fy_total = 0.0;            // N (platen)
+    double ramp_time = 0.0;           // s
+    std::vector<std::size_t> members; // local element indices
 
     // state of a platen
     double platen_vy = 0.0;

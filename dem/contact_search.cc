@@ -68,7 +68,8 @@ namespace dem
     const double cy = std::max((ymax - ymin) / static_cast<double>(ncy), cut_);
     head_.assign(static_cast<std::size_t>(ncx * ncy), -1);
     next_.assign(n, -1);
-    auto cell = [&](std::size_t k, long &ix, long &iy) {
+    auto cell = [&](std::size_t k, long &ix, long &iy)
+    {
       double x = e.x[k], y = e.y[k];
       box.wrap(x, y);
       ix = std::clamp(static_cast<long>(std::floor((x - xmin) / cx)), 0L, ncx - 1);
@@ -113,7 +114,8 @@ namespace dem
       candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
   }
 
-  std::vector<std::pair<int, int>> ContactSearch::brute_force(const Elements &e, const Box &box, double cut)
+  std::vector<std::pair<int, int>> ContactSearch::brute_force(const Elements &e, const Box &box,
+                                                              double cut)
   {
     std::vector<std::pair<int, int>> out;
     const std::size_t n = e.size();

@@ -29,7 +29,8 @@ namespace dem
     std::size_t rebuilds() const { return rebuilds_; }
 
     /// All pairs closer than cut (i < j, sorted), by brute force.
-    static std::vector<std::pair<int, int>> brute_force(const Elements &e, const Box &box, double cut);
+    static std::vector<std::pair<int, int>> brute_force(const Elements &e, const Box &box,
+                                                        double cut);
 
   private:
     void rebuild(const Elements &e, const Box &box);

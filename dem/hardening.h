@@ -15,13 +15,16 @@ namespace dem
   public:
     HardeningCurve() = default;
     explicit HardeningCurve(const Material &m)
-      : sy0_(m.yield_stress), h_(m.hardening_modulus), table_(m.hardening_table)
+        : sy0_(m.yield_stress)
+        , h_(m.hardening_modulus)
+        , table_(m.hardening_table)
     {
       for (std::size_t k = 1; k < table_.size(); ++k)
         if (!(table_[k].first > table_[k - 1].first))
           throw std::invalid_argument("Material/Hardening table: plastic strains must increase");
       if (!table_.empty() && table_.front().first != 0.0)
-        throw std::invalid_argument("Material/Hardening table: the first point must be at eps_p = 0");
+        throw std::invalid_argument(
+            "Material/Hardening table: the first point must be at eps_p = 0");
     }
     double stress(double ep) const
     {

@@ -9,13 +9,14 @@
 namespace dem
 {
   HexGeometry::HexGeometry(double element_size, double density)
-    : d(element_size)
-    , radius(0.5 * element_size)
-    , volume(2.0 * std::sqrt(3.0) * radius * radius * element_size)
-    , face_area(2.0 * radius / std::sqrt(3.0) * element_size)
-    , mass(density * volume)
-    , inertia(5.0 / 9.0 * mass * radius * radius)
-  {}
+      : d(element_size)
+      , radius(0.5 * element_size)
+      , volume(2.0 * std::sqrt(3.0) * radius * radius * element_size)
+      , face_area(2.0 * radius / std::sqrt(3.0) * element_size)
+      , mass(density * volume)
+      , inertia(5.0 / 9.0 * mass * radius * radius)
+  {
+  }
 
   void add_hex_block(Elements &e, std::size_t nx, std::size_t ny, double x0, double y0,
                      const HexGeometry &g, Origin origin)

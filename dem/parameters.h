@@ -27,11 +27,11 @@ namespace dem
 
   struct Material
   {
-    double density          = 7800.0;  // kg/m^3
-    double youngs_modulus   = 118e9;   // Pa
-    double poisson_ratio    = 0.295;   // -
-    double yield_stress     = 360e6;   // Pa
-    double hardening_modulus = 900e6;  // Pa, linear hardening slope dsigma_y/deps_p
+    double density = 7800.0;          // kg/m^3
+    double youngs_modulus = 118e9;    // Pa
+    double poisson_ratio = 0.295;     // -
+    double yield_stress = 360e6;      // Pa
+    double hardening_modulus = 900e6; // Pa, linear hardening slope dsigma_y/deps_p
     /// Optional tabulated hardening curve (eps_p, sigma_y) pairs; if non-empty it
     /// replaces sigma_y0 + H eps_p (linear interpolation, constant slope beyond the end).
     std::vector<std::pair<double, double>> hardening_table;
@@ -44,7 +44,7 @@ namespace dem
 
   struct DEMParameters
   {
-    double element_size = 1e-6;  // d, m (hexagon inscribed diameter, = thickness h_z)
+    double element_size = 1e-6; // d, m (hexagon inscribed diameter, = thickness h_z)
     PlaneState plane_state = PlaneState::plane_stress;
     FaceArea face_area = FaceArea::current;
     /// Time step as a fraction of d/c_p; ignored if time_step > 0.
@@ -55,6 +55,7 @@ namespace dem
     double damping_ratio = 0.0;
     /// Plane-stress sigma_zz loop: passes and tolerance (relative to sigma_y).
     unsigned int plane_stress_passes = 8;
-    double plane_stress_tolerance = 1e-6; // |sigma_zz| / sigma_y (1e-10 gave the same tension results, 1.38x slower)
+    double plane_stress_tolerance =
+        1e-6; // |sigma_zz| / sigma_y (1e-10 gave the same tension results, 1.38x slower)
   };
 } // namespace dem

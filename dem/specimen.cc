@@ -90,7 +90,8 @@ namespace dem
       col_lo.push_back(row * nx + c1), col_hi.push_back(row * nx + c2);
     for (std::size_t col = 0; col < nx; ++col)
       mid_row.push_back((ny / 2) * nx + col);
-    auto mean = [&](const std::vector<std::size_t> &ids, const Vec &v) {
+    auto mean = [&](const std::vector<std::size_t> &ids, const Vec &v)
+    {
       double s = 0;
       for (auto k : ids)
         s += v[k];
@@ -110,7 +111,8 @@ namespace dem
     const std::size_t every = std::max<std::size_t>(1, nsteps / sp.output_points);
 
     SpecimenResult res;
-    auto record = [&]() {
+    auto record = [&]()
+    {
       SpecimenRow r{};
       r.time = sys.time;
       const double l = mean(row_hi, sys.e.y) - mean(row_lo, sys.e.y);
@@ -141,7 +143,8 @@ namespace dem
       {
         double lz = 0;
         for (auto k : mid_row)
-          lz += sys.e.eps_zz_p[k] - mat.poisson_ratio / mat.youngs_modulus * (sys.e.sxx[k] + sys.e.syy[k]);
+          lz += sys.e.eps_zz_p[k] -
+                mat.poisson_ratio / mat.youngs_modulus * (sys.e.sxx[k] + sys.e.syy[k]);
         thick *= std::exp(lz / static_cast<double>(mid_row.size()));
       }
       r.section_nominal = -sign * force / (width0 * thickness);
@@ -162,12 +165,13 @@ namespace dem
         record();
         const auto &en = res.rows.back().energy;
         if (!std::isfinite(en.kinetic) || !std::isfinite(en.elastic))
-          throw std::runtime_error("specimen_test: the run became unstable (non-finite energy) at step " +
-                                   std::to_string(s + 1));
+          throw std::runtime_error(
+              "specimen_test: the run became unstable (non-finite energy) at step " +
+              std::to_string(s + 1));
       }
     }
     const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     SpecimenSummary &sm = res.summary;
     sm.elements = sys.e.size();
@@ -241,7 +245,8 @@ namespace dem
     for (const auto &r : rows)
       maxw = std::max(maxw, std::abs(r.energy.external));
     s.max_work = maxw;
-    s.energy_balance_error = rows.empty() || maxw == 0 ? 0 : std::abs(rows.back().energy.balance()) / maxw;
+    s.energy_balance_error =
+        rows.empty() || maxw == 0 ? 0 : std::abs(rows.back().energy.balance()) / maxw;
   }
 
   std::string specimen_csv(const std::vector<SpecimenRow> &rows)
@@ -267,7 +272,8 @@ namespace dem
     os << std::setprecision(10);
     const bool pe = dem.plane_state == PlaneState::plane_strain;
     os << "{\n";
-    auto kv = [&](const char *k, double v, bool last = false) {
+    auto kv = [&](const char *k, double v, bool last = false)
+    {
       os << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
     };
     os << "  \"plane_state\": \"" << (pe ? "plane strain" : "plane stress") << "\",\n";

@@ -23,8 +23,8 @@ namespace dem
 
   struct SpecimenParameters
   {
-    unsigned int width_elements = 40;   // elements per row (X)
-    unsigned int height_rows = 80;      // rows (Y, loading direction)
+    unsigned int width_elements = 40; // elements per row (X)
+    unsigned int height_rows = 80;    // rows (Y, loading direction)
     /// Rows held by each platen. One row: two or more rows moved rigidly in Y fix
     /// eps_yy = 0 inside the platen, and in plane strain (eps_zz = 0, plastic
     /// incompressibility) that forbids lateral contraction there: the grips then
@@ -32,10 +32,10 @@ namespace dem
     /// came out 1377 instead of 1202 MPa (1 row: 1231).
     unsigned int platen_rows = 1;
     LoadMode mode = LoadMode::tension;
-    double final_strain = 0.04;         // nominal axial strain at the end
-    double strain_rate = 2e4;           // 1/s, after the ramp
-    double ramp_time = 2e-7;            // s, smooth start of the platen velocity
-    unsigned int output_points = 400;   // rows of stress_strain.csv
+    double final_strain = 0.04;       // nominal axial strain at the end
+    double strain_rate = 2e4;         // 1/s, after the ramp
+    double ramp_time = 2e-7;          // s, smooth start of the platen velocity
+    unsigned int output_points = 400; // rows of stress_strain.csv
   };
 
   struct SpecimenRow
@@ -63,9 +63,9 @@ namespace dem
   };
 
   /// Runs the test. progress(fraction, row) is called at every output point.
-  SpecimenResult run_specimen(const Material &mat, const DEMParameters &dem,
-                              const SpecimenParameters &sp,
-                              const std::function<void(double, const SpecimenRow &)> &progress = {});
+  SpecimenResult
+  run_specimen(const Material &mat, const DEMParameters &dem, const SpecimenParameters &sp,
+               const std::function<void(double, const SpecimenRow &)> &progress = {});
 
   /// Fits E, nu, yield (0.2 % offset) and hardening slopes from the rows.
   void fit_specimen(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps,

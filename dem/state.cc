@@ -9,9 +9,10 @@ namespace dem
     gid.resize(n);
     origin.resize(n);
     group.resize(n, -1);
-    for (Vec *v : {&x, &y, &vx, &vy, &theta, &omega, &dx, &dy, &dtheta, &fx, &fy, &torque,
-                   &radius, &volume0, &mass, &inv_mass, &inertia, &inv_inertia, &sxx, &syy,
-                   &sxy, &szz, &eps_p, &w_plastic, &ln_j, &eps_zz_p, &p_side})
+    for (Vec *v :
+         {&x,   &y,   &vx,     &vy,     &theta,   &omega,     &dx,       &dy,       &dtheta,
+          &fx,  &fy,  &torque, &radius, &volume0, &mass,      &inv_mass, &inertia,  &inv_inertia,
+          &sxx, &syy, &sxy,    &szz,    &eps_p,   &w_plastic, &ln_j,     &eps_zz_p, &p_side})
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
     volume_measure.resize(n, 0);

@@ -29,8 +29,8 @@ namespace dem
 
     // kinematics
     Vec x, y, vx, vy, theta, omega;
-    Vec dx, dy, dtheta;  // displacement increment of the last drift
-    Vec fx, fy, torque;  // total force and torque
+    Vec dx, dy, dtheta; // displacement increment of the last drift
+    Vec fx, fy, torque; // total force and torque
     // geometry and inertia (mass and inertia already scaled by the weight)
     Vec radius, volume0, mass, inv_mass, inertia, inv_inertia;
     Vec weight; // handshake weight, 1 outside the overlap zone
@@ -62,16 +62,16 @@ namespace dem
     std::vector<std::int32_t> i, j;
     std::vector<std::uint8_t> stage;
     Vec k_link;
-    Vec area0;         // S0 of the pair face
-    Vec weight;        // handshake weight at the pair midpoint
-    Vec q_ij, q_ji;    // centre-to-contact distances
-    Vec s_ij, s_ji;    // specific normal forces per side (tension > 0)
-    Vec t_ij, t_ji;    // specific shear forces per side (along t = e_z x n)
-    Vec w_ij, w_ji;    // plastic work of element i in the pair (i(j)) and of j (j(i))
-    Vec eps_fract;     // fracture progress
-    Vec xref, yref;    // reference vector x_j - x_i when the pair became linked
-    Vec nx, ny;        // current unit normal (i -> j)
-    Vec r;             // current distance
+    Vec area0;      // S0 of the pair face
+    Vec weight;     // handshake weight at the pair midpoint
+    Vec q_ij, q_ji; // centre-to-contact distances
+    Vec s_ij, s_ji; // specific normal forces per side (tension > 0)
+    Vec t_ij, t_ji; // specific shear forces per side (along t = e_z x n)
+    Vec w_ij, w_ji; // plastic work of element i in the pair (i(j)) and of j (j(i))
+    Vec eps_fract;  // fracture progress
+    Vec xref, yref; // reference vector x_j - x_i when the pair became linked
+    Vec nx, ny;     // current unit normal (i -> j)
+    Vec r;          // current distance
 
     void resize(std::size_t n);
     /// Appends a linked pair between i and j with reference vector (rx, ry).

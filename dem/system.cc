@@ -45,7 +45,8 @@ namespace dem
       if (c > 0.0 && std::abs(s) < 1e-2)
       {
         const double s2 = s * s;
-        return s * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
+        return s * (1.0 + s2 * (1.0 / 6.0 +
+                                s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
       }
       return std::atan2(s, c);
     }
@@ -119,7 +120,10 @@ namespace dem
   void System::setup()
   {
     const Material &m = material;
-    auto fail = [](const std::string &s) { throw std::invalid_argument(s); };
+    auto fail = [](const std::string &s)
+    {
+      throw std::invalid_argument(s);
+    };
     if (!(m.density > 0))
       fail("Material/Density must be > 0");
     if (!(m.youngs_modulus > 0))
@@ -139,8 +143,8 @@ namespace dem
       if (prm.time_step > bound)
       {
         std::ostringstream os;
-        os << "DEM/Time step = " << prm.time_step << " s exceeds the stability bound "
-           << bound << " s (" << bound * mc_.c_p / prm.element_size
+        os << "DEM/Time step = " << prm.time_step << " s exceeds the stability bound " << bound
+           << " s (" << bound * mc_.c_p / prm.element_size
            << " d/c_p: rotational mode, 2 sqrt(I/(6 d G S0))"
            << (prm.damping_ratio > 0 ? ", lowered by pair damping" : "") << ")";
         fail(os.str());
@@ -166,8 +170,7 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
-    for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_, &jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_,
-                   &tsxy_, &tszz_, &fx_old_, &fy_old_})
+    for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_})
       v->assign(n, 0.0);
     update_topology();
     for (auto &g : groups)
@@ -286,8 +289,10 @@ namespace dem
           const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
           const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
           const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
-          acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax, acc_[a].syy += wa * nyn * ay;
-          acc_[b].sxx += wb * nxn * bx, acc_[b].sxy += wb * nxn * by, acc_[b].syx += wb * nyn * bx, acc_[b].syy += wb * nyn * by;
+          acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax,
+              acc_[a].syy += wa * nyn * ay;
+          acc_[b].sxx += wb * nxn * bx, acc_[b].sxy += wb * nxn * by, acc_[b].syx += wb * nyn * bx,
+              acc_[b].syy += wb * nyn * by;
         }
         dg0_[k] = dg_a;
         const double nn_xx = nxn * nxn, nn_xy = nxn * nyn, nn_yy = nyn * nyn;
@@ -392,7 +397,8 @@ namespace dem
       }
       else if (plane_strain && nlinked_[k] >= 3 && metric_ln_j(k, lnj))
         measure = VolumeMeasure::metric;
-      if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) && measure != VolumeMeasure::metric)
+      if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) &&
+          measure != VolumeMeasure::metric)
         reset_side_weights(k);
 
       double dsm, dszz;
@@ -414,7 +420,8 @@ namespace dem
           dszz = mc_.dszz_coef * dvol;
           const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
           const double det = ga * gc - gb * gb;
-          const double tr0 = (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
+          const double tr0 =
+              (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
           const double cd = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
           const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
           dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
@@ -433,7 +440,8 @@ namespace dem
       }
       else
       {
-        if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) || measure == VolumeMeasure::metric)
+        if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) ||
+            measure == VolumeMeasure::metric)
           reset_side_weights(k); // the pair-based closure acts with uniform weights
         dsm = A / (3.0 - D * (f + mc_.c_zz));
         dszz = mc_.c_zz * D * dsm;
@@ -455,8 +463,8 @@ namespace dem
         // pair-based and metric closures, which have a potential
         const double pm = 0.5 * (p_old + e.p_side[k]);
         const double cv = (3.0 - D * (2.0 + mc_.c_zz)) / (4.0 * mc_.G * D);
-        energy.closure += e.volume0[k] * (pm * A / two_g -
-                                          cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
+        energy.closure +=
+            e.volume0[k] * (pm * A / two_g - cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
       }
       e.szz[k] += dszz;
     }
@@ -507,8 +515,10 @@ namespace dem
       // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
       const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
       const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
-      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax, acc_[a].syy += wa * ny * ay;
-      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx, acc_[b].syy += wb * ny * by;
+      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax,
+          acc_[a].syy += wa * ny * ay;
+      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx,
+          acc_[b].syy += wb * ny * by;
     }
   }
 
@@ -560,14 +570,16 @@ namespace dem
       }
       double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
       double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
-      double sxy = 0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
+      double sxy =
+          0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
       double szz = e.szz[k];
       tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
       // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
       // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
       const double pxx = ixx * acc_[k].fxx + ixy * acc_[k].fxy;
       const double pyy = ixy * acc_[k].fxy + iyy * acc_[k].fyy;
-      const double pxy = 0.5 * ((ixx * acc_[k].fxy + ixy * acc_[k].fyy) + (ixy * acc_[k].fxx + iyy * acc_[k].fxy));
+      const double pxy =
+          0.5 * ((ixx * acc_[k].fxy + ixy * acc_[k].fyy) + (ixy * acc_[k].fxx + iyy * acc_[k].fxy));
       const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
       if (material.plasticity)
       {
@@ -664,7 +676,7 @@ namespace dem
     const double tc = e.sxx[el] * ny * ny - 2.0 * e.sxy[el] * nx * ny + e.syy[el] * nx * nx;
     const double s1 = a + b * sig, t1 = b * tau;
     const double dep =
-      (von_mises(sig, ttt, tau, tszz_[el]) - von_mises(s1, tc, t1, e.szz[el])) / (3.0 * mc_.G);
+        (von_mises(sig, ttt, tau, tszz_[el]) - von_mises(s1, tc, t1, e.szz[el])) / (3.0 * mc_.G);
     sig = s1, tau = t1;
     return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
   }
@@ -682,9 +694,10 @@ namespace dem
       const int a = p.i[k], b = p.j[k];
       const double nx = p.nx[k], ny = p.ny[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-      const bool mapped = map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
+      const bool mapped =
+          map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
       const double spring0 =
-        mapped ? pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]) : 0.0;
+          mapped ? pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]) : 0.0;
       p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
       p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
       if (mapped)
@@ -695,7 +708,8 @@ namespace dem
         // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
         const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
         const double ds = sa - sb, dt = ta - tb;
-        energy.plastic += spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) +
+        energy.plastic += spring0 -
+                          pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) +
                           aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
@@ -815,7 +829,8 @@ namespace dem
   {
     const double h = dt_;
     // kinetic energy of constrained dofs (their change is work of the boundary)
-    auto constrained_ke = [this]() {
+    auto constrained_ke = [this]()
+    {
       double ke = 0.0;
       for (const auto &g : groups)
         if (g.kind != GroupKind::force)
@@ -824,13 +839,15 @@ namespace dem
             const bool fx = g.kind == GroupKind::platen || g.fix_x;
             const bool fy = g.kind == GroupKind::platen || g.fix_y;
             const bool fr = g.kind == GroupKind::platen || g.fix_rotation;
-            ke += 0.5 * e.mass[k] * ((fx ? e.vx[k] * e.vx[k] : 0.0) + (fy ? e.vy[k] * e.vy[k] : 0.0)) +
+            ke += 0.5 * e.mass[k] *
+                      ((fx ? e.vx[k] * e.vx[k] : 0.0) + (fy ? e.vy[k] * e.vy[k] : 0.0)) +
                   (fr ? 0.5 * e.inertia[k] * e.omega[k] * e.omega[k] : 0.0);
           }
       return ke;
     };
     // work of boundary groups over the drift, half with old forces, half with new
-    auto boundary_work = [this]() {
+    auto boundary_work = [this]()
+    {
       double w = 0.0;
       for (const auto &g : groups)
         for (std::size_t k : g.members)
@@ -858,7 +875,8 @@ namespace dem
     for (auto &g : groups)
       if (g.kind == GroupKind::platen)
         for (std::size_t k : g.members)
-          energy.external += 0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
+          energy.external +=
+              0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
     energy.external += boundary_work();
     time += h;
     compute_forces();
@@ -866,7 +884,8 @@ namespace dem
     for (auto &g : groups)
       if (g.kind == GroupKind::platen)
         for (std::size_t k : g.members)
-          energy.external += 0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
+          energy.external +=
+              0.5 * g.ramp(time) * g.fy_total / static_cast<double>(g.members.size()) * e.dy[k];
     half_kick(0.5 * h);
     apply_boundary_velocities(time);
     energy.external += constrained_ke() - ke0;
@@ -900,13 +919,15 @@ namespace dem
     const double pbar = (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb);
     const double da = sa - pbar, db = sb - pbar;
     return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
-            e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) / (4.0 * mc_.G);
+            e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
+           (4.0 * mc_.G);
   }
 
   double System::volumetric_energy_density(std::size_t k, double P, double szz) const
   {
     const MaterialConstants &c = mc_;
-    const double f = e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::pairs) ? fab_f_[k] : 2.0;
+    const double f =
+        e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::pairs) ? fab_f_[k] : 2.0;
     const double vol = std::abs(c.D) < 1e-12 ? 0.0 : (3.0 - c.D * (f + c.c_zz)) * P * P / c.D;
     const double z = szz - c.c_zz * P;
     return (vol + z * z) / (4.0 * c.G);

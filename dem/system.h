@@ -39,11 +39,11 @@ namespace dem
   struct MaterialConstants
   {
     double G, K, lambda, D, E, nu;
-    double lambda_plane;  // lambda of the in-plane law (plane stress: 2 G lambda / (lambda + 2G))
-    double target_3sm;    // 3 d(sigma_m)/d(eps_vol) of the volumetric target
-    double dszz_coef;     // d(sigma_zz)/d(eps_vol) (plane strain lambda, plane stress 0)
-    double c_zz;          // 1 in plane strain (sigma_zz acts as a zero-strain side), else 0
-    double c_p;           // P-wave speed of the in-plane continuum law
+    double lambda_plane; // lambda of the in-plane law (plane stress: 2 G lambda / (lambda + 2G))
+    double target_3sm;   // 3 d(sigma_m)/d(eps_vol) of the volumetric target
+    double dszz_coef;    // d(sigma_zz)/d(eps_vol) (plane strain lambda, plane stress 0)
+    double c_zz;         // 1 in plane strain (sigma_zz acts as a zero-strain side), else 0
+    double c_p;          // P-wave speed of the in-plane continuum law
     double c_s;
   };
 
@@ -126,10 +126,11 @@ namespace dem
     Vec dr_, du_, de0_, dg0_, inv_den_, mid_;
     // scratch per element
     // per-element accumulators of the pair passes, together so that a pair's
-    // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane strain)
+    // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
+    // strain)
     struct ElementAccumulators
     {
-      double a = 0, fxx = 0, fxy = 0, fyy = 0;  // pair-based trace A, current fabric F
+      double a = 0, fxx = 0, fxy = 0, fyy = 0;   // pair-based trace A, current fabric F
       double bxx = 0, bxy = 0, byx = 0, byy = 0; // sum x (x) X (least squares)
       double sxx = 0, sxy = 0, syx = 0, syy = 0; // Eq. 1 tensor S (trial, then final)
     };
@@ -137,12 +138,11 @@ namespace dem
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, map_a_, map_b_, jr_, p_trial_;
-    Vec pw_a_, pw_b_; // Eq. 1 weights of the two ends of each pair
-    Vec pc_;          // critical damping coefficient of each pair
+    Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
+    Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
-    Vec tsxx_, tsyy_, tsxy_, tszz_; // trial stress of the return
+    Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return
     std::vector<int> nlinked_;
-    Vec fx_old_, fy_old_;
   };
 } // namespace dem

@@ -123,7 +123,10 @@ namespace app
     /// Leaves the subsections entered so far on scope exit (also on throw).
     struct SubsectionPath
     {
-      explicit SubsectionPath(ParameterHandler &p) : prm(p) {}
+      explicit SubsectionPath(ParameterHandler &p)
+          : prm(p)
+      {
+      }
       ~SubsectionPath()
       {
         for (std::size_t k = 0; k < depth; ++k)
@@ -182,11 +185,11 @@ namespace app
     }
     catch (const ParameterHandler::ExcEntryUndeclared &)
     {
-      throw std::invalid_argument("no entry \"" + name + "\" is declared in " +
-                                  (parts.empty() ? std::string("the top level")
-                                                 : "subsection \"" +
-                                                     where.substr(0, where.size() - 1) + "\"") +
-                                  " (see --print-parameters)");
+      throw std::invalid_argument(
+          "no entry \"" + name + "\" is declared in " +
+          (parts.empty() ? std::string("the top level")
+                         : "subsection \"" + where.substr(0, where.size() - 1) + "\"") +
+          " (see --print-parameters)");
     }
     catch (const dealii::ExceptionBase &e)
     {
@@ -270,8 +273,8 @@ namespace app
     }
     catch (const dealii::ExceptionBase &e)
     {
-      std::cerr << app_name << ": internal error while declaring the parameters: "
-                << clean_message(e) << "\n";
+      std::cerr << app_name
+                << ": internal error while declaring the parameters: " << clean_message(e) << "\n";
       return 1;
     }
 

@@ -19,7 +19,8 @@ namespace app
     class Subsection
     {
     public:
-      Subsection(ParameterHandler &prm, const std::string &name) : prm_(prm)
+      Subsection(ParameterHandler &prm, const std::string &name)
+          : prm_(prm)
       {
         prm_.enter_subsection(name);
       }
@@ -40,9 +41,15 @@ namespace app
       return std::string(buf, r.ptr);
     }
 
-    std::string num(unsigned int v) { return std::to_string(v); }
+    std::string num(unsigned int v)
+    {
+      return std::to_string(v);
+    }
 
-    [[noreturn]] void fail(const std::string &msg) { throw std::invalid_argument(msg); }
+    [[noreturn]] void fail(const std::string &msg)
+    {
+      throw std::invalid_argument(msg);
+    }
 
     /// Strict bounds that a closed Patterns::Double range cannot express.
     double positive(ParameterHandler &prm, const std::string &section, const std::string &name,
@@ -52,8 +59,8 @@ namespace app
       if (!(v > 0.0))
       {
         std::ostringstream os;
-        os << section << "/" << name << " = " << prm.get(name) << (unit.empty() ? "" : " ")
-           << unit << " is invalid: it must be > 0";
+        os << section << "/" << name << " = " << prm.get(name) << (unit.empty() ? "" : " ") << unit
+           << " is invalid: it must be > 0";
         fail(os.str());
       }
       return v;
@@ -107,8 +114,8 @@ namespace app
       if (point.empty() || colon == std::string::npos ||
           point.find(':', colon + 1) != std::string::npos ||
           !to_double(point.substr(0, colon), eps) || !to_double(point.substr(colon + 1), sigma))
-        fail("Material/Hardening table: malformed point \"" + point +
-             "\" in \"" + text + "\" (expected a comma-separated list of eps_p:sigma_y "
+        fail("Material/Hardening table: malformed point \"" + point + "\" in \"" + text +
+             "\" (expected a comma-separated list of eps_p:sigma_y "
              "pairs, e.g. \"0:360e6, 0.1:450e6\", or an empty string)");
       if (eps < 0.0 || sigma <= 0.0)
         fail("Material/Hardening table: point \"" + point +
@@ -192,8 +199,7 @@ namespace app
     prm.declare_entry("Plane stress passes", num(d.plane_stress_passes), Patterns::Integer(1, 50),
                       "Maximum number of passes of the plane-stress sigma_zz = 0 loop per "
                       "step (count).");
-    prm.declare_entry("Plane stress tolerance", num(d.plane_stress_tolerance),
-                      Patterns::Double(0),
+    prm.declare_entry("Plane stress tolerance", num(d.plane_stress_tolerance), Patterns::Double(0),
                       "Tolerance of the plane-stress loop on |sigma_zz|, dimensionless "
                       "(relative to the yield stress).");
   }
@@ -205,8 +211,8 @@ namespace app
     p.element_size = positive(prm, "DEM", "Element size", "m");
     p.plane_state = prm.get("Plane state") == "plane strain" ? dem::PlaneState::plane_strain
                                                              : dem::PlaneState::plane_stress;
-    p.face_area = prm.get("Face area") == "current" ? dem::FaceArea::current
-                                                    : dem::FaceArea::reference;
+    p.face_area =
+        prm.get("Face area") == "current" ? dem::FaceArea::current : dem::FaceArea::reference;
     p.time_step_factor = prm.get_double("Time step factor");
     p.time_step = prm.get_double("Time step");
     if (p.time_step == 0.0 && !(p.time_step_factor > 0.0))
@@ -249,8 +255,7 @@ namespace app
     p.width_elements = get_unsigned(prm, "Width elements");
     p.height_rows = get_unsigned(prm, "Height rows");
     p.platen_rows = get_unsigned(prm, "Platen rows");
-    p.mode = prm.get("Load") == "compression" ? dem::LoadMode::compression
-                                              : dem::LoadMode::tension;
+    p.mode = prm.get("Load") == "compression" ? dem::LoadMode::compression : dem::LoadMode::tension;
     p.final_strain = positive(prm, "Specimen", "Final strain", "");
     p.strain_rate = positive(prm, "Specimen", "Strain rate", "1/s");
     p.ramp_time = prm.get_double("Ramp time");

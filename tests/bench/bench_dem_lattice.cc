@@ -32,11 +32,13 @@ int main(int argc, char **argv)
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < steps; ++k)
       s.step();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t plastic = 0;
     for (std::size_t k = 0; k < s.e.size(); ++k)
       plastic += s.e.eps_p[k] > 0;
-    std::printf("%s: %zu elements, %zu pairs, %d steps, %.3f s, %.3g element-steps/s, %.0f %% elements plastic\n",
+    std::printf("%s: %zu elements, %zu pairs, %d steps, %.3f s, %.3g element-steps/s, %.0f %% "
+                "elements plastic\n",
                 ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", s.e.size(),
                 s.p.size(), steps, wall, static_cast<double>(steps) * s.e.size() / wall,
                 100.0 * plastic / s.e.size());

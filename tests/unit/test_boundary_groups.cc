@@ -10,7 +10,8 @@
 TEST(BoundaryGroups, AppliedForcePerElementAcceleratesTheBodyAndDoesWork)
 {
   dem::System s;
-  test::make_lattice(s, 10, 10, false, false, test::bronze(0.295, false), dem::PlaneState::plane_stress);
+  test::make_lattice(s, 10, 10, false, false, test::bronze(0.295, false),
+                     dem::PlaneState::plane_stress);
   dem::BoundaryGroup g;
   g.name = "pull";
   g.kind = dem::GroupKind::force;

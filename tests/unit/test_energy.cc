@@ -56,7 +56,8 @@ TEST(Energy, UndampedElasticFreeVibrationConservesEnergy)
       pabs += s.e.mass[k] * std::hypot(s.e.vx[k], s.e.vy[k]);
     }
 
-    auto total = [&]() {
+    auto total = [&]()
+    {
       const dem::EnergyReport r = s.energy_report();
       return r.kinetic + r.elastic;
     };
@@ -122,12 +123,13 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
         worst = std::max(worst, std::abs(row.energy.balance()) / std::abs(row.energy.external));
     const dem::EnergyReport &e = res.rows.back().energy;
     const double rel = std::abs(e.balance()) / std::abs(e.external);
-    std::printf("[ energy  ] %s: interior strain %.4f, external %.4e J: kin %.3e el %.3e pl %.3e damp %.3e, "
-                "|balance| / |external| = %.3e (worst over rows with W > 0: %.3e), "
-                "plastic / external = %.3f, %zu steps; closure work (diagnostic) %.3e = %.3g of the work\n",
-                name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic,
-                e.damping, rel, worst, e.plastic / e.external, res.summary.steps, e.closure,
-                e.closure / e.external);
+    std::printf(
+        "[ energy  ] %s: interior strain %.4f, external %.4e J: kin %.3e el %.3e pl %.3e damp "
+        "%.3e, "
+        "|balance| / |external| = %.3e (worst over rows with W > 0: %.3e), "
+        "plastic / external = %.3f, %zu steps; closure work (diagnostic) %.3e = %.3g of the work\n",
+        name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic, e.damping,
+        rel, worst, e.plastic / e.external, res.summary.steps, e.closure, e.closure / e.external);
     // issue 2: the balance closes within 1 % of the external work
     // KNOWN GAP (issue 2 open): plane strain closes to 1.2 %, plane stress to 0.9 %.
     // With the pair-based closure everywhere both close to 0.2 %: the rest is the work

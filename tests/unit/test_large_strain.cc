@@ -69,10 +69,10 @@ namespace
           continue;
         const double sig = 0.5 * (s.p.s_ij[p] + s.p.s_ji[p]);
         const double S = s.prm.face_area == dem::FaceArea::reference
-                           ? s.p.area0[p]
-                           : s.p.area0[p] * 0.5 *
-                               (std::exp(s.e.ln_j[a]) * s.e.radius[a] / s.p.q_ij[p] +
-                                std::exp(s.e.ln_j[b]) * s.e.radius[b] / s.p.q_ji[p]);
+                             ? s.p.area0[p]
+                             : s.p.area0[p] * 0.5 *
+                                   (std::exp(s.e.ln_j[a]) * s.e.radius[a] / s.p.q_ij[p] +
+                                    std::exp(s.e.ln_j[b]) * s.e.radius[b] / s.p.q_ji[p]);
         // trace of n (x) f: only the normal force contributes
         vtr[a] += s.p.q_ij[p] * S * sig;
         vtr[b] += s.p.q_ji[p] * S * sig;
@@ -154,7 +154,8 @@ TEST(LargeStrain, VelocityNoiseDoesNotRatchetTheMeanStress)
     for (std::size_t k = 0; k < s.e.size(); ++k)
       seqmax = std::max(seqmax, std::hypot(0.5 * (s.e.sxx[k] - s.e.syy[k]), s.e.sxy[k]));
     std::printf("  average sigma_m %.3g kPa, max shear %.3g kPa\n", avg / 1e3, seqmax / 1e3);
-    std::printf("%s: peak |sigma_m| during noise %.3g MPa, residual after quench %.3g kPa, kinetic %.3g J\n",
+    std::printf("%s: peak |sigma_m| during noise %.3g MPa, residual after quench %.3g kPa, kinetic "
+                "%.3g J\n",
                 ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", peak / 1e6,
                 residual / 1e3, s.kinetic_energy());
     // issue 2, test 8: the noise must leave no element's mean stress above 0.1 % sigma_y
@@ -175,7 +176,8 @@ TEST(LargeStrain, FreeFacesPumpNoEnergy)
       s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng), s.e.omega[k] = noise(rng) / s.e.radius[k];
     // total energy averaged over windows (elastic_energy() has a bias for such a
     // rough field, but a bias does not drift; pumping at the faces would)
-    auto window = [&](int n) {
+    auto window = [&](int n)
+    {
       double sum = 0;
       for (int it = 0; it < n; ++it)
       {
@@ -188,7 +190,8 @@ TEST(LargeStrain, FreeFacesPumpNoEnergy)
     window(1000);
     const double early = window(4500), late = window(4500);
     std::printf("%s: total energy late/early window %.6f\n",
-                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", late / early);
+                ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress",
+                late / early);
     // issue 2, test 8: no energy pumped at free faces, 0.1 % over 1e4 undamped steps
     EXPECT_NEAR(late / early, 1.0, 1e-3);
   }

@@ -29,13 +29,14 @@ namespace
 } // namespace
 
 class LatticeHooke : public ::testing::TestWithParam<std::tuple<double, int>>
-{};
+{
+};
 
 TEST_P(LatticeHooke, AveragedStressIsIsotropicHookesLaw)
 {
   const double nu = std::get<0>(GetParam());
-  const auto ps = std::get<1>(GetParam()) == 0 ? dem::PlaneState::plane_strain
-                                               : dem::PlaneState::plane_stress;
+  const auto ps =
+      std::get<1>(GetParam()) == 0 ? dem::PlaneState::plane_strain : dem::PlaneState::plane_stress;
   const dem::Material m = test::bronze(nu, false);
   const double G = m.shear_modulus(), lam = m.lame_lambda();
   const double lp = ps == dem::PlaneState::plane_strain ? lam : 2 * G * lam / (lam + 2 * G);

@@ -164,7 +164,8 @@ TEST(Stability, MeasuredCriticalStepMatchesRotationalBound)
       for (std::size_t k = 0; k < s.e.n_local; ++k)
         s.e.theta[k] = theta0, s.e.dtheta[k] = theta0;
       s.compute_forces(); // side shear values and torques of the rotated state
-      auto mean_theta = [&]() {
+      auto mean_theta = [&]()
+      {
         double m = 0;
         for (std::size_t k = 0; k < s.e.n_local; ++k)
           m += s.e.theta[k];
@@ -183,7 +184,7 @@ TEST(Stability, MeasuredCriticalStepMatchesRotationalBound)
       }
       ASSERT_GE(crossings.size(), 3u) << name(ps);
       const double half_period_steps =
-        (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+          (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
       const double phi = M_PI / half_period_steps; // phase advance per step
       const double omega = 2.0 / s.dt() * std::sin(0.5 * phi);
       dt_eigen = 2.0 / omega;
@@ -205,7 +206,8 @@ TEST(Stability, MeasuredCriticalStepMatchesRotationalBound)
     // stability up to 0.995 bound at the real inertia, this brackets the measured
     // critical step. Unstable: energy above 1e3 E0 within 2e4 steps (the growth
     // factor per step exceeds exp(sqrt(8 (f - 1))) above the bound).
-    auto stable_at = [&](double f_eff) {
+    auto stable_at = [&](double f_eff)
+    {
       dem::System s;
       make(s, ps, 0.9 * bound);
       const double scale = (0.9 / f_eff) * (0.9 / f_eff);

@@ -31,7 +31,8 @@ namespace
     const double G = m.shear_modulus(), K = m.bulk_modulus(), lam = K - 2 * G / 3;
     double ep = 0, epl[3] = {0, 0, 0}; // plastic strain xx, yy, zz
     std::vector<dem::SpecimenRow> rows;
-    auto stress = [&](const double e[3], double s[3], double &dep_out) {
+    auto stress = [&](const double e[3], double s[3], double &dep_out)
+    {
       double ee[3] = {e[0] - epl[0], e[1] - epl[1], e[2] - epl[2]};
       const double tr = ee[0] + ee[1] + ee[2];
       for (int i = 0; i < 3; ++i)
@@ -99,7 +100,8 @@ namespace
       r.lateral_strain = e[0];
       r.eps_p = ep;
       const double sm = (s[0] + s[1] + s[2]) / 3;
-      r.seq = std::sqrt(1.5 * ((s[0] - sm) * (s[0] - sm) + (s[1] - sm) * (s[1] - sm) + (s[2] - sm) * (s[2] - sm)));
+      r.seq = std::sqrt(1.5 * ((s[0] - sm) * (s[0] - sm) + (s[1] - sm) * (s[1] - sm) +
+                               (s[2] - sm) * (s[2] - sm)));
       rows.push_back(r);
     }
     return rows;
@@ -107,12 +109,13 @@ namespace
 
   void print(const char *what, const dem::SpecimenSummary &s)
   {
-    std::printf("%s: E %.5g E' %.5g nu %.4f nu' %.4f sy %.5g H %.5g Heq %.5g Htrue %.5g lateral %.4f "
-                "energy %.3g, %zu elements, %zu steps, %.3g element-steps/s\n",
-                what, s.youngs_modulus, s.plane_strain_modulus, s.poisson_ratio,
-                s.in_plane_poisson_ratio, s.yield_stress, s.hardening_modulus,
-                s.equivalent_hardening_modulus, s.true_section_hardening_modulus, s.plastic_lateral_ratio, s.energy_balance_error,
-                s.elements, s.steps, s.element_steps_per_s);
+    std::printf(
+        "%s: E %.5g E' %.5g nu %.4f nu' %.4f sy %.5g H %.5g Heq %.5g Htrue %.5g lateral %.4f "
+        "energy %.3g, %zu elements, %zu steps, %.3g element-steps/s\n",
+        what, s.youngs_modulus, s.plane_strain_modulus, s.poisson_ratio, s.in_plane_poisson_ratio,
+        s.yield_stress, s.hardening_modulus, s.equivalent_hardening_modulus,
+        s.true_section_hardening_modulus, s.plastic_lateral_ratio, s.energy_balance_error,
+        s.elements, s.steps, s.element_steps_per_s);
   }
   /// The DEM specimen (damping 0.1, quasi-static) and the analytical J2 curve,
   /// both fitted the same way.
@@ -172,7 +175,8 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
   EXPECT_NEAR(s.hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
   // issue 2, test 8: the true section stress (force per current width) hardens like
   // the analytical curve, within 5 %
-  EXPECT_NEAR(s.true_section_hardening_modulus, ref.hardening_modulus, 0.05 * ref.hardening_modulus);
+  EXPECT_NEAR(s.true_section_hardening_modulus, ref.hardening_modulus,
+              0.05 * ref.hardening_modulus);
   // issue 2, test 8: the plastic lateral ratio in plane-strain tension stays <= 1
   EXPECT_LE(s.plastic_lateral_ratio, 1.0);
 }
