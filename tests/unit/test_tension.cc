@@ -180,3 +180,20 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
   // issue 2, test 8: the plastic lateral ratio in plane-strain tension stays <= 1
   EXPECT_LE(s.plastic_lateral_ratio, 1.0);
 }
+
+TEST(Tension, CompressionMatchesTension)
+{
+  // J2 is symmetric: uniaxial compression gives the same modulus, Poisson ratio and
+  // yield stress (signs are folded into the measures by specimen_test)
+  dem::Material m;
+  dem::DEMParameters d;
+  d.damping_ratio = 0.1;
+  dem::SpecimenParameters sp = small_specimen();
+  sp.mode = dem::LoadMode::compression;
+  sp.final_strain = 0.015;
+  const auto s = dem::run_specimen(m, d, sp).summary;
+  print("DEM compression, plane stress", s);
+  EXPECT_NEAR(s.youngs_modulus, m.youngs_modulus, 0.02 * m.youngs_modulus);
+  EXPECT_NEAR(s.poisson_ratio, m.poisson_ratio, 0.03 * m.poisson_ratio);
+  EXPECT_NEAR(s.yield_stress, m.yield_stress + m.hardening_modulus * 0.002, 0.02 * m.yield_stress);
+}
