@@ -42,6 +42,33 @@ namespace dem
     double lame_lambda() const { return bulk_modulus() - 2.0 / 3.0 * shear_modulus(); }
   };
 
+  /// Contact, cold welding and fracture (DESIGN.md 3.7, 3.8; Eqs. 4-7). The
+  /// defaults are the paper's values for the aluminium bronze.
+  struct InteractionParameters
+  {
+    bool contacts = true;       ///< contact search and unlinked contacts
+    double friction = 0.3;      ///< mu_contact (the paper gives none)
+    double skin = 0.1;          ///< contact-search skin, fraction of d
+    bool welding = true;        ///< cold welding (Eqs. 4, 5)
+    double weld_p0 = 360e6;     ///< p0: pressure threshold, Pa (paper: sigma_y)
+    double weld_w0 = 141e6;     ///< W_weld at p0, J/m^3
+    double weld_p1 = 720e6;     ///< p1 > p0, Pa
+    double weld_w1 = 141e6;     ///< W_weld at p1, J/m^3 (paper: W_weld constant)
+    bool fracture = true;       ///< dissipative fracture (Eqs. 6, 7)
+    double w_fract = 141e6;     ///< W_fract, J/m^3
+    double eps_fract_max = 0.05; ///< opening strain from onset to k_link = 0
+
+    /// W_weld(p) of Eq. 5, clamped to [min(W0, W1), max(W0, W1)].
+    double weld_work(double p) const
+    {
+      const double x = (p - weld_p0) / (weld_p1 - weld_p0);
+      const double w = weld_w0 + (weld_w1 - weld_w0) * x;
+      const double lo = weld_w0 < weld_w1 ? weld_w0 : weld_w1;
+      const double hi = weld_w0 < weld_w1 ? weld_w1 : weld_w0;
+      return w < lo ? lo : (w > hi ? hi : w);
+    }
+  };
+
   struct DEMParameters
   {
     double element_size = 1e-6; // d, m (hexagon inscribed diameter, = thickness h_z)
@@ -57,5 +84,6 @@ namespace dem
     unsigned int plane_stress_passes = 8;
     double plane_stress_tolerance =
         1e-6; // |sigma_zz| / sigma_y (1e-10 gave the same tension results, 1.38x slower)
+    InteractionParameters interaction;
   };
 } // namespace dem

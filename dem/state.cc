@@ -24,7 +24,7 @@ namespace dem
     j.resize(n);
     stage.resize(n, static_cast<std::uint8_t>(PairStage::linked));
     for (Vec *v : {&k_link, &area0, &q_ij, &q_ji, &s_ij, &s_ji, &t_ij, &t_ji, &w_ij, &w_ji,
-                   &eps_fract, &xref, &yref, &nx, &ny, &r})
+                   &eps_fract, &tau_f, &w_onset, &r_onset, &xref, &yref, &nx, &ny, &r})
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
   }
@@ -47,5 +47,41 @@ namespace dem
     nx[p] = rx / len;
     ny[p] = ry / len;
     return p;
+  }
+
+  std::size_t Pairs::add_contact(std::int32_t a, std::int32_t b, double ra, double rb, double s0,
+                                 double dist)
+  {
+    const std::size_t p = size();
+    resize(p + 1);
+    i[p] = a;
+    j[p] = b;
+    stage[p] = static_cast<std::uint8_t>(PairStage::unlinked);
+    k_link[p] = 0.0;
+    area0[p] = s0;
+    q_ij[p] = ra;
+    q_ji[p] = rb;
+    r[p] = dist;
+    return p;
+  }
+
+  void Pairs::compact(const std::vector<char> &keep)
+  {
+    std::size_t m = 0;
+    const std::size_t n = size();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (!keep[k])
+        continue;
+      if (m != k)
+      {
+        i[m] = i[k], j[m] = j[k], stage[m] = stage[k], weight[m] = weight[k];
+        for (Vec *v : {&k_link, &area0, &q_ij, &q_ji, &s_ij, &s_ji, &t_ij, &t_ji, &w_ij, &w_ji,
+                       &eps_fract, &tau_f, &w_onset, &r_onset, &xref, &yref, &nx, &ny, &r})
+          (*v)[m] = (*v)[k];
+      }
+      ++m;
+    }
+    resize(m);
   }
 } // namespace dem

@@ -47,13 +47,22 @@ namespace dem
     void resize(std::size_t n);
   };
 
+  /// Life of a pair (DESIGN.md 3.2): unlinked -> welding -> linked -> breaking ->
+  /// unlinked. Linked and breaking pairs belong to the lattice (the element's linked
+  /// neighbourhood: fabric, volume measure, D terms); unlinked and welding pairs are
+  /// contacts. The order of the values is used by in_lattice().
   enum class PairStage : std::uint8_t
   {
     linked = 0,
-    unlinked = 1,
-    welding = 2,
-    breaking = 3
+    breaking = 1, ///< k_link falling (Eq. 7); does not weld until fully broken
+    welding = 2,  ///< 0 < k_link < 1, growing (Eq. 4)
+    unlinked = 3  ///< contact only: compression and Coulomb friction
   };
+
+  inline bool in_lattice(std::uint8_t stage)
+  {
+    return stage <= static_cast<std::uint8_t>(PairStage::breaking);
+  }
 
   struct Pairs
   {
@@ -68,7 +77,10 @@ namespace dem
     Vec s_ij, s_ji; // specific normal forces per side (tension > 0)
     Vec t_ij, t_ji; // specific shear forces per side (along t = e_z x n)
     Vec w_ij, w_ji; // plastic work of element i in the pair (i(j)) and of j (j(i))
-    Vec eps_fract;  // fracture progress
+    Vec eps_fract;  // fracture progress: sum of d eps_fract since breaking began (Eq. 7)
+    Vec tau_f;      // friction-capped shear of the unbonded part of a partial pair
+    Vec w_onset;    // max side plastic work when breaking began (observer)
+    Vec r_onset;    // distance when breaking began (observer)
     Vec xref, yref; // reference vector x_j - x_i when the pair became linked
     Vec nx, ny;     // current unit normal (i -> j)
     Vec r;          // current distance
@@ -77,5 +89,11 @@ namespace dem
     /// Appends a linked pair between i and j with reference vector (rx, ry).
     std::size_t add_linked(std::int32_t a, std::int32_t b, double ra, double rb, double s0,
                            double rx, double ry);
+    /// Appends an unlinked contact pair (k_link = 0) at distance r; the arms are the
+    /// radii (the pair law starts at touching, DESIGN.md 3.7).
+    std::size_t add_contact(std::int32_t a, std::int32_t b, double ra, double rb, double s0,
+                            double r);
+    /// Keeps the pairs with keep[k] != 0, in order.
+    void compact(const std::vector<char> &keep);
   };
 } // namespace dem

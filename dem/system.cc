@@ -1,5 +1,7 @@
 #include "system.h"
 
+#include "bond_law.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -173,6 +175,16 @@ namespace dem
     for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_})
       v->assign(n, 0.0);
     update_topology();
+    if (prm.interaction.contacts)
+    {
+      if (!(prm.interaction.skin > 0.0))
+        fail("Contact/Skin must be > 0");
+      double rmax = 0.0;
+      for (std::size_t k = 0; k < e.size(); ++k)
+        rmax = std::max(rmax, e.radius[k]);
+      search_.setup(rmax, prm.interaction.skin * prm.element_size);
+      sync_contacts(true);
+    }
     for (auto &g : groups)
       if (g.kind == GroupKind::platen)
       {
@@ -199,8 +211,16 @@ namespace dem
     pw_a_.assign(np, 0.0);
     pw_b_.assign(np, 0.0);
     pc_.assign(np, 0.0);
-    beta_a_.assign(np, 1.0);
-    beta_b_.assign(np, 1.0);
+    // the D-term weights of metric elements persist (sync_contacts keeps them with
+    // their pairs); new pairs start at 1
+    beta_a_.resize(np, 1.0);
+    beta_b_.resize(np, 1.0);
+    active_.assign(np, 0);
+    for (Vec *v : {&cgxx_, &cgxy_, &cgyy_})
+      v->assign(n, 0.0);
+    for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
+      v->resize(np, 0.0);
+    n_contact_pairs_ = 0;
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
@@ -224,8 +244,11 @@ namespace dem
       // critical pair damping 2 sqrt(k m_eff), k = 2G S0 / (q_ij + q_ji) at linking
       const double kp = 2.0 * mc_.G * p.area0[k] / (p.q_ij[k] + p.q_ji[k]);
       pc_[k] = 2.0 * std::sqrt(kp / (e.inv_mass[a] + e.inv_mass[b])) * p.weight[k];
-      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      if (!in_lattice(p.stage[k]))
+      {
+        ++n_contact_pairs_;
         continue;
+      }
       fab_f_[a] += wa, fab_f_[b] += wb;
       ++nlinked_[a], ++nlinked_[b];
       const double X = p.xref[k], Y = p.yref[k];
@@ -266,7 +289,7 @@ namespace dem
       p.nx[k] = nxn;
       p.ny[k] = nyn;
       p.r[k] = rn;
-      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      if (!in_lattice(p.stage[k]))
         continue;
       const double wa = pw_a_[k], wb = pw_b_[k];
       const double eps = two_g * dr / qsum;
@@ -285,8 +308,10 @@ namespace dem
           // the closed form for the j side (same denominator: no division by q_ji)
           const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
           const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
-          const double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
-          const double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
+          double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
+          double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
+          if (p.stage[k] == static_cast<std::uint8_t>(PairStage::breaking))
+            effective_sides(p.k_link[k], p.tau_f[k], s1, s2, t1, t2);
           const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
           const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
           acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax,
@@ -319,7 +344,7 @@ namespace dem
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
-      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
+      if (!in_lattice(p.stage[pk]))
         continue;
       const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
       const double phi[3] = {X * X, 2 * X * Y, Y * Y};
@@ -352,7 +377,7 @@ namespace dem
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
-      if (p.stage[pk] != static_cast<std::uint8_t>(PairStage::linked))
+      if (!in_lattice(p.stage[pk]))
         continue;
       const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
       const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
@@ -488,7 +513,7 @@ namespace dem
     const std::size_t np = p.size();
     for (std::size_t k = 0; k < np; ++k)
     {
-      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      if (!in_lattice(p.stage[k]))
         continue;
       const int a = p.i[k], b = p.j[k];
       const double q0a = p.q_ij[k], q0b = p.q_ji[k];
@@ -510,6 +535,17 @@ namespace dem
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
       p.q_ij[k] = q0a + qa * de_a;
       p.q_ji[k] = q0b + qb * de_b;
+      if (p.stage[k] == static_cast<std::uint8_t>(PairStage::breaking))
+      {
+        // the unbonded part's friction state: springs in series, Coulomb's cap
+        const double tf = p.tau_f[k] + two_g * du / (qa + qb);
+        const double lim = prm.interaction.friction * std::max(-0.5 * (sa + sb), 0.0);
+        const double tf1 = std::max(-lim, std::min(lim, tf));
+        const double v = e.volume0[a] * pw_a_[k] + e.volume0[b] * pw_b_[k];
+        energy.friction += (1.0 - p.k_link[k]) * v * (tf * tf - tf1 * tf1) / (4.0 * mc_.G);
+        p.tau_f[k] = tf1;
+        effective_sides(p.k_link[k], tf1, sa, sb, ta, tb); // what the pair transmits
+      }
       const double nx = p.nx[k], ny = p.ny[k];
       const double wa = pw_a_[k], wb = pw_b_[k];
       // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
@@ -538,15 +574,16 @@ namespace dem
       map_a_[k] = 0.0;
       map_b_[k] = 1.0;
       p_trial_[k] = e.p_side[k];
-      if (nlinked_[k] == 0)
+      const double fa = gxx_[k] + cgxx_[k], fb = gxy_[k] + cgxy_[k], fc = gyy_[k] + cgyy_[k];
+      if (fa + fc <= 0.0)
       {
         e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
         tsxx_[k] = tsyy_[k] = tsxy_[k] = 0.0;
         tszz_[k] = e.szz[k];
         continue;
       }
-      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped)
-      const double fa = gxx_[k], fb = gxy_[k], fc = gyy_[k];
+      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped);
+      // reference fabric of the lattice pairs plus the current one of the contacts
       const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
       const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
       double ixx, ixy, iyy;
@@ -687,10 +724,14 @@ namespace dem
     const bool current_area = prm.face_area == FaceArea::current;
     const double dt = dt_;
     const std::size_t np = p.size();
+    const InteractionParameters &ip = prm.interaction;
     for (std::size_t k = 0; k < np; ++k)
     {
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      {
+        interaction_pair(k); // contacts, welding and breaking pairs (interaction.cc)
         continue;
+      }
       const int a = p.i[k], b = p.j[k];
       const double nx = p.nx[k], ny = p.ny[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
@@ -713,6 +754,17 @@ namespace dem
                           aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
+      if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract)
+      {
+        // Eq. 6: onset of breaking; from the next step k_link falls by Eq. 7
+        p.stage[k] = static_cast<std::uint8_t>(PairStage::breaking);
+        p.tau_f[k] = 0.5 * (ta + tb);
+        p.eps_fract[k] = 0.0;
+        p.w_onset[k] = std::max(p.w_ij[k], p.w_ji[k]);
+        p.r_onset[k] = p.r[k];
+        ++bonds.breaks_started;
+        record(BondEvent::break_started, k, p.w_onset[k], 0.0);
+      }
 
       double area = p.area0[k] * p.weight[k];
       if (current_area)
@@ -750,8 +802,11 @@ namespace dem
     kinematics_pass();
     volume_closure_pass();
     split_pass();
+    contact_pass();
     return_pass();
     correction_force_pass();
+    if (!link_events_.empty() || !break_events_.empty())
+      apply_bond_events();
     for (auto &g : groups)
     {
       g.reaction_x = g.reaction_y = 0.0;
@@ -871,6 +926,8 @@ namespace dem
     half_kick(0.5 * h);
     apply_boundary_velocities(time + 0.5 * h);
     drift();
+    if (prm.interaction.contacts)
+      sync_contacts(false);
     // platen: external force does work on the platen's y motion
     for (auto &g : groups)
       if (g.kind == GroupKind::platen)
@@ -937,9 +994,8 @@ namespace dem
   {
     double u = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k)
-      if (p.stage[k] == static_cast<std::uint8_t>(PairStage::linked))
-        u += pair_spring_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
-                                e.p_side[p.j[k]]);
+      u += pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
+                       e.p_side[p.j[k]], p.tau_f[k]);
     for (std::size_t k = 0; k < e.n_local; ++k)
       u += e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
     return u;
@@ -952,6 +1008,9 @@ namespace dem
     r.elastic = elastic_energy();
     r.plastic = energy.plastic;
     r.closure = energy.closure;
+    r.fracture = energy.fracture;
+    r.friction = energy.friction;
+    r.welding = energy.welding;
     r.damping = energy.damping;
     r.external = energy.external;
     return r;

@@ -7,6 +7,7 @@
 
 #include "boundary.h"
 #include "box.h"
+#include "contact_search.h"
 #include "hardening.h"
 #include "packing.h"
 #include "parameters.h"
@@ -27,12 +28,50 @@ namespace dem
     /// Diagnostic, not in the balance: work of the geometric mean-stress closure's D
     /// terms not stored in the volumetric energy (docs/dem_pair_law.md, item 6)
     double closure = 0.0;
+    double fracture = 0.0; // released by bonds breaking (Eq. 7 and the unlinking step)
+    double friction = 0.0; // dissipated by Coulomb slip and contact opening
+    double welding = 0.0;  // released (> 0) or stored (< 0) when bonds form (Eq. 4)
   };
 
   struct EnergyReport
   {
     double kinetic = 0, elastic = 0, plastic = 0, damping = 0, external = 0, closure = 0;
-    double balance() const { return kinetic + elastic + plastic + damping - external; }
+    double fracture = 0, friction = 0, welding = 0;
+    double balance() const
+    {
+      return kinetic + elastic + plastic + damping + fracture + friction + welding - external;
+    }
+  };
+
+  /// Pairs by stage (DESIGN.md 3.2) and the bonded area history.
+  struct PairCounts
+  {
+    std::size_t linked = 0, breaking = 0, welding = 0, unlinked = 0, touching = 0;
+  };
+
+  struct BondCounters
+  {
+    double welded_area = 0.0; ///< cumulative face area k_link S0 gained by welding, m^2
+    double broken_area = 0.0; ///< cumulative face area k_link S0 lost by fracture, m^2
+    std::size_t welds_completed = 0, breaks_started = 0, breaks_completed = 0;
+  };
+
+  /// One event of the pair state machine (recorded if System::record_events).
+  struct BondEvent
+  {
+    enum Kind : std::uint8_t
+    {
+      weld_started,
+      weld_completed,
+      break_started,
+      break_completed
+    };
+    std::size_t step;
+    std::int32_t i, j;
+    Kind kind;
+    double w_max;   ///< max side plastic work (break_started), J/m^3
+    double opening; ///< ln(r / r_onset) (break_completed)
+    double sigma;   ///< mean normal specific force of the pair, Pa
   };
 
   /// Constants of one material in the pair law and the return.
@@ -67,6 +106,9 @@ namespace dem
     DEMParameters prm;
     std::vector<BoundaryGroup> groups;
     EnergyCounters energy;
+    BondCounters bonds;
+    bool record_events = false;
+    std::vector<BondEvent> events;
     double time = 0.0;
     std::size_t step_count = 0;
 
@@ -101,6 +143,11 @@ namespace dem
     double elastic_energy() const;
     /// Number of linked pairs of element k (from the last force computation).
     int linked_neighbours(std::size_t k) const { return nlinked_[k]; }
+    /// Pairs by stage; touching: unlinked pairs closer than R_i + R_j.
+    PairCounts pair_counts() const;
+    const ContactSearch &contact_search() const { return search_; }
+    /// Effective specific forces (sigma, tau) the pair transmits (mean of the sides).
+    void pair_traction(std::size_t k, double &sigma, double &tau) const;
 
   private:
     void kinematics_pass();
@@ -114,6 +161,14 @@ namespace dem
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
     double correct_side(int el, double nx, double ny, double &sig, double &tau) const;
+    // contacts, welding and fracture (interaction.cc)
+    void sync_contacts(bool force);
+    void contact_pass();
+    void interaction_pair(std::size_t k);
+    void apply_bond_events();
+    double pair_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
+                       double pb, double tauf) const;
+    void record(BondEvent::Kind kind, std::size_t k, double w, double opening);
     void apply_boundary_velocities(double t);
     void half_kick(double h);
     void drift();
@@ -144,5 +199,13 @@ namespace dem
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return
     std::vector<int> nlinked_;
+    // contacts
+    ContactSearch search_;
+    std::size_t n_contact_pairs_ = 0;           // pairs not in the lattice
+    Vec cgxx_, cgxy_, cgyy_;                    // contact fabric of the step
+    std::vector<char> active_;                  // contact pair touching this step
+    std::vector<std::size_t> link_events_, break_events_;
+    std::vector<std::uint64_t> keys_;           // scratch of sync_contacts
+    std::vector<std::size_t> key_index_;
   };
 } // namespace dem

@@ -1,0 +1,454 @@
+// Contacts, cold welding and dissipative fracture (DESIGN.md 3.2, 3.7, 3.8; the
+// paper's Eqs. 4-7): the pairs that are not plainly linked. The linked pairs take
+// the fast path of System::correction_force_pass; everything else comes here.
+//
+// Choices made here (docs/dem_bonds.md has the reasons and the measurements):
+// - Contact face area S0, not the overlap chord of the inscribed disks (DESIGN's
+//   proposal). Hexagons meet face to face; the chord vanishes at first touch, so
+//   two flat blocks pressed together would meet through a layer far softer than
+//   the bulk, and the force S(delta) sigma(delta) is not the gradient of the side
+//   spring energy: the observer would miss 1/8 of the contact work (S ~ sqrt(delta),
+//   sigma ~ delta). With S0 a contact is a linked pair that carries no tension and
+//   slips by Coulomb's law, and welding changes only what it can carry in tension.
+// - Contacts carry no D terms and are not part of the element's volume measure
+//   (the linked neighbourhood); they enter the element stress (Eq. 1) with the
+//   weight R S0 / V0 and their current normal in the fabric, and the element's
+//   return map acts on their sides, which gives the pair plastic work of Eq. 4.
+// - A partial weld that is pulled open (mean sigma > 0) loses its bonded fraction
+//   by the stable-crack-growth law (Eq. 7); it cannot weld further while open.
+#include "bond_law.h"
+#include "system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace dem
+{
+  namespace
+  {
+    constexpr std::uint8_t stage_of(PairStage s) { return static_cast<std::uint8_t>(s); }
+
+    inline std::uint64_t pair_key(std::int32_t a, std::int32_t b)
+    {
+      const auto lo = static_cast<std::uint64_t>(std::min(a, b));
+      const auto hi = static_cast<std::uint64_t>(std::max(a, b));
+      return lo << 32 | hi;
+    }
+
+    inline double clamp_abs(double v, double lim) { return std::max(-lim, std::min(lim, v)); }
+
+    // Eq. 7 increment: only opening and sliding count
+    inline double fracture_increment(double dr, double du, double r)
+    {
+      const double o = std::max(dr / r, 0.0), s = du / r;
+      return std::sqrt(o * o + s * s);
+    }
+  } // namespace
+
+  void System::record(BondEvent::Kind kind, std::size_t k, double w, double opening)
+  {
+    if (!record_events)
+      return;
+    events.push_back(
+        BondEvent{step_count, p.i[k], p.j[k], kind, w, opening, 0.5 * (p.s_ij[k] + p.s_ji[k])});
+  }
+
+  // Elastic energy of one pair (see elastic_energy()): lattice pairs measure their
+  // springs from the volumetric part P their sides carry; contacts carry none. A
+  // partial pair stores the bonded tension and shear in proportion k and the
+  // friction shear of the unbonded part in proportion 1 - k.
+  double System::pair_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
+                             double pb, double tauf) const
+  {
+    const std::uint8_t stage = p.stage[k];
+    const double qa = p.q_ij[k], qb = p.q_ji[k];
+    const double pbar =
+        in_lattice(stage) ? (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb) : 0.0;
+    const double va = e.volume0[p.i[k]] * pw_a_[k], vb = e.volume0[p.j[k]] * pw_b_[k];
+    const double da = sa - pbar, db = sb - pbar;
+    if (stage == stage_of(PairStage::linked) || stage == stage_of(PairStage::unlinked))
+      return (va * (da * da + ta * ta) + vb * (db * db + tb * tb)) / (4.0 * mc_.G);
+    const double kk = p.k_link[k];
+    const double kn = sa + sb > 0.0 ? kk : 1.0;
+    return (va * (kn * da * da + kk * ta * ta) + vb * (kn * db * db + kk * tb * tb) +
+            (1.0 - kk) * (va + vb) * tauf * tauf) /
+           (4.0 * mc_.G);
+  }
+
+  // Contact search rebuild: new unlinked pairs for elements that came within the
+  // cut-off, unlinked pairs beyond it dropped (they are not touching: their side
+  // values are zero). Pairs keep their order; new ones are appended.
+  void System::sync_contacts(bool force)
+  {
+    if (!search_.update(e, box, force))
+      return;
+    const auto &cand = search_.candidates();
+    const std::size_t np = p.size();
+    keys_.resize(np);
+    key_index_.resize(np);
+    for (std::size_t k = 0; k < np; ++k)
+      keys_[k] = pair_key(p.i[k], p.j[k]);
+    std::iota(key_index_.begin(), key_index_.end(), std::size_t{0});
+    std::sort(key_index_.begin(), key_index_.end(),
+              [this](std::size_t u, std::size_t v) { return keys_[u] < keys_[v]; });
+    std::vector<char> keep(np, 1);
+    std::vector<std::pair<int, int>> add;
+    auto absent = [&](std::size_t k)
+    {
+      if (p.stage[k] == stage_of(PairStage::unlinked))
+        keep[k] = 0;
+    };
+    std::size_t u = 0;
+    for (const auto &[a, b] : cand)
+    {
+      const std::uint64_t c = pair_key(a, b);
+      while (u < np && keys_[key_index_[u]] < c)
+        absent(key_index_[u++]);
+      if (u < np && keys_[key_index_[u]] == c)
+      {
+        ++u;
+        continue;
+      }
+      add.emplace_back(a, b);
+    }
+    while (u < np)
+      absent(key_index_[u++]);
+
+    if (std::find(keep.begin(), keep.end(), 0) != keep.end())
+    {
+      p.compact(keep);
+      std::size_t m = 0;
+      for (std::size_t k = 0; k < np; ++k)
+        if (keep[k])
+          beta_a_[m] = beta_a_[k], beta_b_[m] = beta_b_[k], ++m;
+      beta_a_.resize(m);
+      beta_b_.resize(m);
+    }
+    for (const auto &[a, b] : add)
+    {
+      double rx = e.x[b] - e.x[a], ry = e.y[b] - e.y[a];
+      box.minimum_image(rx, ry);
+      const double r = std::hypot(rx, ry), rs = e.radius[a] + e.radius[b];
+      const double s0 = 2.0 * std::min(e.radius[a], e.radius[b]) / std::sqrt(3.0) *
+                        prm.element_size;
+      // already overlapping when found: the first step applies dr = r - (R_i + R_j)
+      const std::size_t k = p.add_contact(a, b, e.radius[a], e.radius[b], s0, std::max(r, rs));
+      p.nx[k] = rx / r;
+      p.ny[k] = ry / r;
+    }
+    update_topology();
+  }
+
+  // Contacts and welding pairs after the lattice split: the pair law without D
+  // terms (compression only for unlinked pairs, Coulomb's cap), and their share of
+  // the element stress (Eq. 1) and fabric.
+  void System::contact_pass()
+  {
+    if (n_contact_pairs_ == 0)
+      return;
+    const std::size_t n = e.size(), np = p.size();
+    std::fill_n(cgxx_.begin(), n, 0.0);
+    std::fill_n(cgxy_.begin(), n, 0.0);
+    std::fill_n(cgyy_.begin(), n, 0.0);
+    const double two_g = 2.0 * mc_.G, mu = prm.interaction.friction;
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      if (in_lattice(p.stage[k]))
+        continue;
+      const int a = p.i[k], b = p.j[k];
+      const bool welding = p.stage[k] == stage_of(PairStage::welding);
+      const double rs = e.radius[a] + e.radius[b], rn = p.r[k], r_old = rn - dr_[k];
+      double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
+      double dr = dr_[k], du = du_[k];
+      if (!welding)
+      {
+        if (rn >= rs)
+        {
+          if (sa != 0.0 || sb != 0.0 || ta != 0.0 || tb != 0.0)
+          {
+            energy.friction += pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+            p.s_ij[k] = p.s_ji[k] = p.t_ij[k] = p.t_ji[k] = 0.0;
+          }
+          active_[k] = 0;
+          continue;
+        }
+        // only the part of the step spent touching counts
+        if (r_old > rs)
+        {
+          du *= (rs - rn) / (r_old - rn);
+          dr = rn - rs;
+        }
+      }
+      active_[k] = 1;
+      const double q0a = p.q_ij[k], q0b = p.q_ji[k];
+      const double mid = 1.0 + 0.5 * dr / (q0a + q0b);
+      const double qa = q0a * mid, qb = q0b * mid, qsum = qa + qb;
+      const double inv_den = 1.0 / (two_g * qsum);
+      const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
+      const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
+      const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+      const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+      sa += two_g * de_a, sb += two_g * de_b;
+      ta += two_g * dg_a, tb += two_g * dg_b;
+      p.q_ij[k] = q0a + qa * de_a;
+      p.q_ji[k] = q0b + qb * de_b;
+      if (welding)
+        tf += two_g * du / qsum; // the unbonded part: springs in series
+      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      if (!welding)
+      {
+        if (sa + sb >= 0.0)
+          sa = sb = ta = tb = 0.0; // the contact opens
+        else
+        {
+          ta = clamp_abs(ta, mu * std::max(-sa, 0.0));
+          tb = clamp_abs(tb, mu * std::max(-sb, 0.0));
+        }
+      }
+      else
+        tf = clamp_abs(tf, mu * std::max(-0.5 * (sa + sb), 0.0));
+      energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb, p.tau_f[k] = tf;
+
+      if (welding)
+        effective_sides(p.k_link[k], tf, sa, sb, ta, tb);
+      const double nx = p.nx[k], ny = p.ny[k], wa = pw_a_[k], wb = pw_b_[k];
+      const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
+      const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
+      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax,
+          acc_[a].syy += wa * ny * ay;
+      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx,
+          acc_[b].syy += wb * ny * by;
+      const double nn_xx = nx * nx, nn_xy = nx * ny, nn_yy = ny * ny;
+      acc_[a].fxx += wa * nn_xx, acc_[a].fxy += wa * nn_xy, acc_[a].fyy += wa * nn_yy;
+      acc_[b].fxx += wb * nn_xx, acc_[b].fxy += wb * nn_xy, acc_[b].fyy += wb * nn_yy;
+      cgxx_[a] += wa * nn_xx, cgxy_[a] += wa * nn_xy, cgyy_[a] += wa * nn_yy;
+      cgxx_[b] += wb * nn_xx, cgxy_[b] += wb * nn_xy, cgyy_[b] += wb * nn_yy;
+    }
+  }
+
+  // Return map, pair plastic work, the state machine (Eqs. 4-7) and the forces of
+  // a pair that is not plainly linked.
+  void System::interaction_pair(std::size_t k)
+  {
+    std::uint8_t stage = p.stage[k];
+    const bool lattice = in_lattice(stage);
+    if (!lattice && !active_[k])
+      return;
+    const InteractionParameters &ip = prm.interaction;
+    const int a = p.i[k], b = p.j[k];
+    const double nx = p.nx[k], ny = p.ny[k];
+    double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
+    const double pa1 = lattice ? e.p_side[a] : 0.0, pb1 = lattice ? e.p_side[b] : 0.0;
+    const bool mapped =
+        map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
+    double dwa = 0.0, dwb = 0.0;
+    if (mapped)
+    {
+      const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
+      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, tf);
+      dwa = correct_side(a, nx, ny, sa, ta);
+      dwb = correct_side(b, nx, ny, sb, tb);
+      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+      const double ds = sa - sb, dt = ta - tb;
+      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) +
+                        aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
+      p.w_ij[k] += dwa;
+      p.w_ji[k] += dwb;
+    }
+    auto set_k = [&](double kk, double &sink)
+    {
+      const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+      p.k_link[k] = kk;
+      sink += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+    };
+    const double mu = ip.friction;
+    if (!lattice)
+    {
+      // the map may have moved the contact sides: Coulomb and compression again
+      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      if (stage == stage_of(PairStage::unlinked))
+      {
+        if (sa + sb >= 0.0)
+          sa = sb = ta = tb = 0.0;
+        else
+        {
+          ta = clamp_abs(ta, mu * std::max(-sa, 0.0));
+          tb = clamp_abs(tb, mu * std::max(-sb, 0.0));
+        }
+      }
+      else
+        tf = clamp_abs(tf, mu * std::max(-0.5 * (sa + sb), 0.0));
+      energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      const double sig = 0.5 * (sa + sb);
+      if (ip.welding && -sig > ip.weld_p0 && dwa + dwb > 0.0)
+      {
+        // Eqs. 4, 5: the pair welds in proportion to its plastic work
+        if (stage == stage_of(PairStage::unlinked))
+        {
+          stage = stage_of(PairStage::welding);
+          p.stage[k] = stage;
+          tf = 0.5 * (ta + tb); // the unbonded part keeps the friction state
+          record(BondEvent::weld_started, k, 0.0, 0.0);
+        }
+        const double k0 = p.k_link[k];
+        const double k1 = std::min(1.0, k0 + (dwa + dwb) / ip.weld_work(-sig));
+        set_k(k1, energy.welding);
+        bonds.welded_area += (k1 - k0) * p.area0[k];
+        if (k1 >= 1.0)
+          link_events_.push_back(k);
+      }
+      else if (stage == stage_of(PairStage::welding) && sig > 0.0)
+      {
+        // a partial weld pulled open loses its bonded part by Eq. 7
+        const double k0 = p.k_link[k];
+        const double k1 =
+            std::max(0.0, k0 - fracture_increment(dr_[k], du_[k], p.r[k]) / ip.eps_fract_max);
+        set_k(k1, energy.fracture);
+        bonds.broken_area += (k0 - k1) * p.area0[k];
+        if (k1 <= 0.0)
+        {
+          const double e0u = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+          p.stage[k] = stage = stage_of(PairStage::unlinked);
+          p.k_link[k] = 0.0;
+          sa = sb = 0.0; // open: no compression to keep
+          ta = tb = 0.0;
+          p.w_ij[k] = p.w_ji[k] = 0.0;
+          energy.fracture += e0u - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+        }
+      }
+    }
+    else
+    {
+      // breaking (Eq. 7): k_link falls with the opening and sliding strain
+      const double de = fracture_increment(dr_[k], du_[k], p.r[k]);
+      const double k0 = p.k_link[k];
+      const double k1 = std::max(0.0, k0 - de / ip.eps_fract_max);
+      p.eps_fract[k] += de;
+      set_k(k1, energy.fracture);
+      bonds.broken_area += (k0 - k1) * p.area0[k];
+      if (k1 <= 0.0)
+        break_events_.push_back(k);
+    }
+    p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb, p.tau_f[k] = tf;
+
+    if (stage == stage_of(PairStage::welding) || stage == stage_of(PairStage::breaking))
+      effective_sides(p.k_link[k], tf, sa, sb, ta, tb);
+    double area = p.area0[k] * p.weight[k];
+    if (prm.face_area == FaceArea::current)
+      area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
+    const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
+    double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
+    double tq = tau;
+    if (prm.damping_ratio > 0.0)
+    {
+      const double cd = prm.damping_ratio * pc_[k];
+      const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
+      const double vn = rvx * nx + rvy * ny;
+      const double vt = -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
+      fx += cd * (vn * nx - vt * ny);
+      fy += cd * (vn * ny + vt * nx);
+      tq += cd * vt;
+      energy.damping += cd * (vn * vn + vt * vt) * dt_;
+    }
+    e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
+    e.torque[a] += p.q_ij[k] * tq;
+    e.torque[b] += p.q_ji[k] * tq;
+  }
+
+  // Changes of the lattice: broken pairs leave it (unlinked, compression kept,
+  // shear = the friction state), fully welded pairs join it (linked, reference
+  // vector = the current one, work counters from zero). The elements' volume
+  // measures restart; the elastic energy this re-measures is booked to fracture
+  // or welding.
+  void System::apply_bond_events()
+  {
+    const double mu = prm.interaction.friction;
+    auto restart = [this](std::size_t el)
+    {
+      reset_side_weights(el);
+      e.volume_measure[el] = static_cast<std::uint8_t>(VolumeMeasure::pairs);
+    };
+    double u0 = elastic_energy();
+    if (!break_events_.empty())
+    {
+      for (std::size_t k : break_events_)
+      {
+        const double sig = 0.5 * (p.s_ij[k] + p.s_ji[k]);
+        p.stage[k] = stage_of(PairStage::unlinked);
+        p.k_link[k] = 0.0;
+        if (sig >= 0.0)
+          p.s_ij[k] = p.s_ji[k] = p.t_ij[k] = p.t_ji[k] = 0.0;
+        else
+        {
+          p.s_ij[k] = std::min(p.s_ij[k], 0.0);
+          p.s_ji[k] = std::min(p.s_ji[k], 0.0);
+          p.t_ij[k] = p.t_ji[k] = clamp_abs(p.tau_f[k], mu * -sig);
+        }
+        p.w_ij[k] = p.w_ji[k] = 0.0;
+        restart(p.i[k]);
+        restart(p.j[k]);
+        ++bonds.breaks_completed;
+        record(BondEvent::break_completed, k, 0.0, std::log(p.r[k] / p.r_onset[k]));
+      }
+      break_events_.clear();
+      update_topology();
+      const double u1 = elastic_energy();
+      energy.fracture += u0 - u1;
+      u0 = u1;
+    }
+    if (!link_events_.empty())
+    {
+      for (std::size_t k : link_events_)
+      {
+        p.stage[k] = stage_of(PairStage::linked);
+        p.k_link[k] = 1.0;
+        p.w_ij[k] = p.w_ji[k] = 0.0; // Eq. 6 counts from the moment of linking
+        p.xref[k] = p.r[k] * p.nx[k];
+        p.yref[k] = p.r[k] * p.ny[k];
+        restart(p.i[k]);
+        restart(p.j[k]);
+        ++bonds.welds_completed;
+        record(BondEvent::weld_completed, k, 0.0, 0.0);
+      }
+      link_events_.clear();
+      update_topology();
+      energy.welding += u0 - elastic_energy();
+    }
+  }
+
+  PairCounts System::pair_counts() const
+  {
+    PairCounts c;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      switch (static_cast<PairStage>(p.stage[k]))
+      {
+        case PairStage::linked:
+          ++c.linked;
+          break;
+        case PairStage::breaking:
+          ++c.breaking;
+          break;
+        case PairStage::welding:
+          ++c.welding;
+          break;
+        case PairStage::unlinked:
+          ++c.unlinked;
+          if (p.r[k] < e.radius[p.i[k]] + e.radius[p.j[k]])
+            ++c.touching;
+          break;
+      }
+    return c;
+  }
+
+  void System::pair_traction(std::size_t k, double &sigma, double &tau) const
+  {
+    double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+    const std::uint8_t st = p.stage[k];
+    if (st == stage_of(PairStage::welding) || st == stage_of(PairStage::breaking))
+      effective_sides(p.k_link[k], p.tau_f[k], sa, sb, ta, tb);
+    sigma = 0.5 * (sa + sb);
+    tau = 0.5 * (ta + tb);
+  }
+} // namespace dem
