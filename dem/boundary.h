@@ -2,10 +2,11 @@
 // degree of freedom), applied force per element, or a rigid platen that moves as
 // one body along Y under a prescribed total force (its X and rotation held).
 // Prescribed velocities and forces ramp smoothly from 0 over ramp_time
-// (0.5 (1 - cos(pi t / ramp_time))).
+// (0.5 (1 - cos(pi (t - ramp_start) / ramp_time))).
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,10 @@ namespace dem
     double fx = 0.0, fy = 0.0;        // N per element (force)
     double fy_total = 0.0;            // N (platen)
     double ramp_time = 0.0;           // s
+    double ramp_start = 0.0;          // s, the ramp begins here (0 before)
+    /// If set, replaces the ramp: the load / velocity factor as a function of time
+    /// (evaluated where the integrator needs it, so the work stays consistent).
+    std::function<double(double)> schedule;
     std::vector<std::size_t> members; // local element indices
 
     // state of a platen
@@ -36,12 +41,15 @@ namespace dem
     // observers: reaction (sum of internal forces on the members) of the last step
     double reaction_x = 0.0, reaction_y = 0.0;
 
-    double ramp(double t) const
+    double ramp(double time) const
     {
+      if (schedule)
+        return schedule(time);
+      const double t = time - ramp_start;
+      if (t < 0.0)
+        return 0.0;
       if (ramp_time <= 0.0 || t >= ramp_time)
         return 1.0;
-      if (t <= 0.0)
-        return 0.0;
       return 0.5 * (1.0 - std::cos(M_PI * t / ramp_time));
     }
   };

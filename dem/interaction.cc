@@ -161,9 +161,10 @@ namespace dem
       const double rs = e.radius[a] + e.radius[b], rn = p.r[k], r_old = rn - dr_[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
       double dr = dr_[k], du = du_[k];
+      bool leaving = false;
       if (!welding)
       {
-        if (rn >= rs)
+        if (rn >= rs && r_old >= rs)
         {
           if (sa != 0.0 || sb != 0.0 || ta != 0.0 || tb != 0.0)
           {
@@ -173,14 +174,25 @@ namespace dem
           active_[k] = 0;
           continue;
         }
-        // only the part of the step spent touching counts
+        // only the part of the step spent touching counts: a contact that opens is
+        // unloaded to r = R_i + R_j, where its sides return to ~0 (the potential is a
+        // function of r; booking the last step's spring energy as loss instead gave
+        // 2.5 % of the kinetic energy of a binary collision)
         if (r_old > rs)
         {
           du *= (rs - rn) / (r_old - rn);
           dr = rn - rs;
         }
+        else if (rn > rs)
+        {
+          du = 0.0; // released: the shear follows the cap to zero
+          dr = rs - r_old;
+          leaving = true;
+        }
       }
       active_[k] = 1;
+      const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb, tf0 = tf;
+      const double e_old = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
       const double q0a = p.q_ij[k], q0b = p.q_ji[k];
       const double mid = 1.0 + 0.5 * dr / (q0a + q0b);
       const double qa = q0a * mid, qb = q0b * mid, qsum = qa + qb;
@@ -189,27 +201,42 @@ namespace dem
       const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
       const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
       const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+      const double dg_f = du / qsum; // the unbonded part of a weld: springs in series
       sa += two_g * de_a, sb += two_g * de_b;
       ta += two_g * dg_a, tb += two_g * dg_b;
       p.q_ij[k] = q0a + qa * de_a;
       p.q_ji[k] = q0b + qb * de_b;
       if (welding)
-        tf += two_g * du / qsum; // the unbonded part: springs in series
-      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
-      if (!welding)
+        tf += two_g * dg_f;
+      if (leaving || (!welding && sa + sb >= 0.0))
+        sa = sb = ta = tb = 0.0; // the contact opens (unloaded to touching: ~0 left)
+      else if (!welding)
       {
-        if (sa + sb >= 0.0)
-          sa = sb = ta = tb = 0.0; // the contact opens
-        else
-        {
-          ta = clamp_abs(ta, mu * std::max(-sa, 0.0));
-          tb = clamp_abs(tb, mu * std::max(-sb, 0.0));
-        }
+        ta = clamp_abs(ta, mu * std::max(-sa, 0.0));
+        tb = clamp_abs(tb, mu * std::max(-sb, 0.0));
       }
       else
         tf = clamp_abs(tf, mu * std::max(-0.5 * (sa + sb), 0.0));
-      energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      {
+        // dissipation of the step = work of the pair's stresses over its strain
+        // increments (trapezoid, as the integrator does it) minus the change of its
+        // energy; booking the drop from the elastic trial to the cap instead counts the
+        // trial increment's own energy as slip (+2 % of mu sigma at 1 m/s sliding)
+        const double va = e.volume0[a] * pw_a_[k], vb = e.volume0[b] * pw_b_[k];
+        const double kk = welding ? p.k_link[k] : 1.0;
+        const double kn = welding && sa + sb > 0.0 ? kk : 1.0;
+        const double work =
+            0.5 * (va * (kn * (sa0 + sa) * de_a + kk * (ta0 + ta) * dg_a) +
+                   vb * (kn * (sb0 + sb) * de_b + kk * (tb0 + tb) * dg_b) +
+                   (welding ? (1.0 - kk) * (va + vb) * (tf0 + tf) * dg_f : 0.0));
+        energy.friction += work - (pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf) - e_old);
+      }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb, p.tau_f[k] = tf;
+      if (leaving)
+      {
+        active_[k] = 0;
+        continue;
+      }
 
       if (welding)
         effective_sides(p.k_link[k], tf, sa, sb, ta, tb);
@@ -299,7 +326,7 @@ namespace dem
         if (k1 >= 1.0)
           link_events_.push_back(k);
       }
-      else if (stage == stage_of(PairStage::welding) && sig > 0.0)
+      else if (ip.fracture && stage == stage_of(PairStage::welding) && sig > 0.0)
       {
         // a partial weld pulled open loses its bonded part by Eq. 7
         const double k0 = p.k_link[k];
@@ -346,7 +373,13 @@ namespace dem
       const double cd = prm.damping_ratio * pc_[k];
       const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
       const double vn = rvx * nx + rvy * ny;
-      const double vt = -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
+      // a contact damps its normal motion only: tangential damping would act on the
+      // slip velocity and add a viscous part to Coulomb's friction (measured: +0.0074
+      // on mu = 0.3 at 0.5 m/s with 10 % of critical)
+      const double vt = stage == stage_of(PairStage::unlinked)
+                            ? 0.0
+                            : -rvx * ny + rvy * nx -
+                                  (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
       fx += cd * (vn * nx - vt * ny);
       fy += cd * (vn * ny + vt * nx);
       tq += cd * vt;

@@ -55,7 +55,8 @@ namespace dem
     return b;
   }
 
-  void link_neighbours(const Elements &e, Pairs &p, const Box &box, const HexGeometry &g)
+  void link_neighbours(const Elements &e, Pairs &p, const Box &box, const HexGeometry &g,
+                       bool same_origin_only)
   {
     // lattice neighbours: closer than 1.01 d (a contact search with cut 2R + 0.01 d)
     ContactSearch cs;
@@ -64,6 +65,8 @@ namespace dem
     p.resize(0);
     for (auto [a, b] : cs.candidates()) // sorted, i < j
     {
+      if (same_origin_only && e.origin[a] != e.origin[b])
+        continue;
       double rx = e.x[b] - e.x[a], ry = e.y[b] - e.y[a];
       box.minimum_image(rx, ry);
       p.add_linked(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), e.radius[a],

@@ -24,6 +24,9 @@ namespace dem
   Box periodic_box(std::size_t nx, std::size_t ny, double d, bool px, bool py);
 
   /// Links every pair of elements closer than 1.01 d (lattice neighbours), using a
-  /// cell list. Pairs are ordered by (i, j), i < j.
-  void link_neighbours(const Elements &e, Pairs &p, const Box &box, const HexGeometry &g);
+  /// cell list. Pairs are ordered by (i, j), i < j. With same_origin_only, elements
+  /// of different bodies (Elements::origin) stay unlinked: their interface is a
+  /// contact.
+  void link_neighbours(const Elements &e, Pairs &p, const Box &box, const HexGeometry &g,
+                       bool same_origin_only = false);
 } // namespace dem

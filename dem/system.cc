@@ -718,6 +718,15 @@ namespace dem
     return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
   }
 
+  double System::side_equivalent_stress(std::size_t k, int side) const
+  {
+    const int el = side == 0 ? p.i[k] : p.j[k];
+    const double nx = p.nx[k], ny = p.ny[k];
+    const double tt = e.sxx[el] * ny * ny - 2.0 * e.sxy[el] * nx * ny + e.syy[el] * nx * nx;
+    return side == 0 ? von_mises(p.s_ij[k], tt, p.t_ij[k], e.szz[el])
+                     : von_mises(p.s_ji[k], tt, p.t_ji[k], e.szz[el]);
+  }
+
   void System::correction_force_pass()
   {
     const bool damped = prm.damping_ratio > 0.0;
@@ -892,7 +901,7 @@ namespace dem
           for (std::size_t k : g.members)
           {
             const bool fx = g.kind == GroupKind::platen || g.fix_x;
-            const bool fy = g.kind == GroupKind::platen || g.fix_y;
+            const bool fy = g.kind != GroupKind::platen && g.fix_y; // platen y: dynamic, in the KE
             const bool fr = g.kind == GroupKind::platen || g.fix_rotation;
             ke += 0.5 * e.mass[k] *
                       ((fx ? e.vx[k] * e.vx[k] : 0.0) + (fy ? e.vy[k] * e.vy[k] : 0.0)) +
@@ -914,7 +923,7 @@ namespace dem
             continue;
           }
           const bool fx = g.kind == GroupKind::platen || g.fix_x;
-          const bool fy = g.kind == GroupKind::platen || g.fix_y;
+          const bool fy = g.kind != GroupKind::platen && g.fix_y; // platen y: dynamic, in the KE
           if (fx)
             w -= 0.5 * e.fx[k] * e.dx[k];
           if (fy)

@@ -148,6 +148,10 @@ namespace dem
     const ContactSearch &contact_search() const { return search_; }
     /// Effective specific forces (sigma, tau) the pair transmits (mean of the sides).
     void pair_traction(std::size_t k, double &sigma, double &tau) const;
+    /// Von Mises stress of the local tensor of element `side` (0: i, 1: j) at the
+    /// face of pair k (DESIGN.md 3.6: sigma_nn, sigma_nt from the side, sigma_tt
+    /// from the element stress, sigma_zz): what a stress-based criterion would use.
+    double side_equivalent_stress(std::size_t k, int side) const;
 
   private:
     void kinematics_pass();

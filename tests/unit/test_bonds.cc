@@ -1,0 +1,252 @@
+// Contact, cold welding and fracture (issue 3; DESIGN.md 3.7, 3.8).
+#include "bond_helpers.h"
+#include "lattice_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace
+{
+  using dem::PairStage;
+  using dem::PlaneState;
+
+  const char *name(PlaneState ps)
+  {
+    return ps == PlaneState::plane_stress ? "plane stress" : "plane strain";
+  }
+
+  struct Window
+  {
+    double sum = 0.0;
+    int n = 0;
+    void add(double v) { sum += v, ++n; }
+    double mean() const { return n ? sum / n : 0.0; }
+  };
+
+  class Bonds : public ::testing::TestWithParam<PlaneState>
+  {
+  };
+
+  // Two unlinked blocks pressed at 0.5 p0 and slid: nothing welds, and the shear
+  // resistance is Coulomb's mu p.
+  TEST_P(Bonds, NoWeldingBelowThresholdAndFrictionIsMuTimesPressure)
+  {
+    const PlaneState ps = GetParam();
+    dem::System s;
+    s.material = test::bronze();
+    s.prm.plane_state = ps;
+    s.prm.damping_ratio = 0.1;
+    const double p0 = s.prm.interaction.weld_p0, mu = s.prm.interaction.friction;
+    const double pressure = 0.5 * p0;
+    const double press = 20e-9, hold = 10e-9, slide_ramp = 10e-9, v = 0.5;
+    test::TwoBlocks t = test::make_two_blocks(s, 12, 4, 4, pressure, press);
+    const std::size_t linked0 = s.pair_counts().linked;
+    auto &base = s.groups[t.base];
+    base.vx = v;
+    base.ramp_start = press + hold;
+    base.ramp_time = slide_ramp;
+    const double d = s.prm.element_size;
+    const double t_end = press + hold + slide_ramp + 0.012 * d / v;
+    Window cof, fn, tilt;
+    double max_k = 0.0;
+    while (s.time < t_end)
+    {
+      s.step();
+      for (std::size_t k = 0; k < s.p.size(); ++k)
+        max_k = std::max(max_k, s.p.k_link[k] * (s.p.stage[k] != 0));
+      if (s.time > t_end - 0.004 * d / v)
+      {
+        const auto &g = s.groups[t.platen];
+        cof.add(std::abs(g.reaction_x) / std::abs(g.fy_total));
+        fn.add(std::abs(g.reaction_y) / std::abs(g.fy_total));
+        for (std::size_t k = 0; k < s.p.size(); ++k)
+          if (s.p.stage[k] == static_cast<std::uint8_t>(PairStage::unlinked) &&
+              s.p.r[k] < 2.0 * s.e.radius[s.p.i[k]])
+            tilt.add(std::abs(s.p.nx[k]));
+      }
+    }
+    const dem::PairCounts c = s.pair_counts();
+    const dem::EnergyReport er = s.energy_report();
+    // the inscribed disks form a bumpy surface: past the top of the bump the contact
+    // normals lean by theta against the slide and the platen sees
+    // (mu cos theta - sin theta) / (cos theta + mu sin theta)
+    const double st = tilt.mean(), ct = std::sqrt(1.0 - st * st);
+    const double expected = (mu * ct - st) / (ct + mu * st);
+    std::printf("%s: pressure %.0f MPa, COF %.4f (mu %.2f; with the mean contact tilt %.4f "
+                "rad: %.4f), normal reaction / applied %.4f, touching %zu, welding %zu, "
+                "friction energy %.3e J of work %.3e J\n",
+                name(ps), pressure / 1e6, cof.mean(), mu, std::asin(st), expected, fn.mean(),
+                c.touching, c.welding, er.friction, er.external);
+    // below p0 no pair may weld, whatever plastic work it sees
+    EXPECT_EQ(c.welding, 0u);
+    EXPECT_EQ(c.linked, linked0);
+    EXPECT_EQ(max_k, 0.0);
+    // every interface element touches the one above it
+    EXPECT_EQ(c.touching, t.bottom_face.size());
+    // Coulomb at every contact: the platen's ratio equals the tilt-corrected mu to
+    // 1 % (what is left: the oscillation after the damped start of the slide), and
+    // mu itself to the issue's 5 % (the slide is kept below 0.012 d)
+    EXPECT_NEAR(cof.mean(), expected, 0.01 * expected);
+    EXPECT_NEAR(cof.mean(), mu, 0.05 * mu);
+    EXPECT_GT(er.friction, 0.0);
+  }
+
+  double smooth(double t, double t0, double len)
+  {
+    if (t <= t0)
+      return 0.0;
+    if (t >= t0 + len)
+      return 1.0;
+    return 0.5 * (1.0 - std::cos(M_PI * (t - t0) / len));
+  }
+
+  // Press at p > p0, shear plastically with sticking contacts (high friction),
+  // then pull the blocks apart. Returns the gap growth during the pull.
+  struct WeldRun
+  {
+    double welded_area = 0.0, work_under_pressure = 0.0, s0 = 0.0;
+    double gap_growth = 0.0, pull_reaction = 0.0;
+    std::size_t welding = 0, welded = 0;
+    double side_work = 0.0, element_work = 0.0;
+    dem::EnergyReport energy;
+  };
+
+  WeldRun press_shear_pull(PlaneState ps, bool welding, double pressure, double pull, double W)
+  {
+    dem::System s;
+    s.material = test::bronze();
+    s.prm.plane_state = ps;
+    s.prm.damping_ratio = 0.1;
+    auto &ip = s.prm.interaction;
+    ip.welding = welding;
+    if (std::getenv("BOND_ELASTIC"))
+      s.material.plasticity = false;
+    if (std::getenv("BOND_MU"))
+      ip.friction = std::atof(std::getenv("BOND_MU"));
+    else
+    ip.friction = 1.0; // the interface sticks: the blocks shear plastically
+    ip.weld_w0 = ip.weld_w1 = W; // partial welds: Eq. 4 is not clamped at k = 1
+    ip.fracture = false;          // welding alone (the interface rows work-harden far)
+    test::TwoBlocks t = test::make_two_blocks(s, 12, 4, 4, pressure, 0.0);
+    auto &base = s.groups[t.base];
+    auto &top = s.groups[t.platen];
+    const double v = 1.0, d = s.prm.element_size;
+    const double t_press = 20e-9, t_slide = t_press + 10e-9, slide = 0.15 * d / v;
+    const double t_stop = t_slide + 10e-9 + slide, t_pull = t_stop + 20e-9,
+                 t_end = t_pull + 40e-9;
+    base.vx = v;
+    base.schedule = [=](double tm)
+    { return smooth(tm, t_slide, 10e-9) - smooth(tm, t_stop - 10e-9, 10e-9); };
+    top.fy_total = -pressure * t.area;
+    top.schedule = [=](double tm)
+    { return smooth(tm, 0.0, t_press) - (1.0 + pull / pressure) * smooth(tm, t_stop, 20e-9); };
+    auto gap = [&]()
+    {
+      double g = 0.0;
+      for (std::size_t c = 0; c < t.top_face.size(); ++c)
+        g += s.e.y[t.top_face[c]] - s.e.y[t.bottom_face[c]];
+      return g / static_cast<double>(t.top_face.size());
+    };
+    WeldRun w;
+    w.s0 = s.p.area0.empty() ? 0.0 : s.p.area0[0];
+    double gap0 = 0.0;
+    bool pulled = false;
+    std::vector<double> wsum(s.p.size(), 0.0);
+    while (s.time < t_end)
+    {
+      const double tm = s.time;
+      if (!pulled && tm >= t_stop)
+        gap0 = gap(), pulled = true;
+      // the pair plastic work that counts for Eq. 4: contact sides under -sigma > p0
+      std::vector<double> before(s.p.size());
+      for (std::size_t k = 0; k < s.p.size(); ++k)
+        before[k] = s.p.w_ij[k] + s.p.w_ji[k];
+      const std::size_t np = s.p.size();
+      std::vector<std::uint8_t> stage0(s.p.stage.begin(), s.p.stage.end());
+      s.step();
+      if (std::getenv("BOND_DEBUG") && s.step_count % 100 == 0)
+      {
+        const auto r = s.energy_report();
+        std::printf("t %.1f ns ext %.4e bal %.3e ke %.3e el %.3e fric %.3e pl %.3e touching %zu\n",
+                    s.time * 1e9, r.external, r.balance(), r.kinetic, r.elastic, r.friction,
+                    r.plastic, s.pair_counts().touching);
+      }
+      if (s.p.size() == np)
+        for (std::size_t k = 0; k < np; ++k)
+        {
+          if (stage0[k] != static_cast<std::uint8_t>(PairStage::unlinked) &&
+              stage0[k] != static_cast<std::uint8_t>(PairStage::welding))
+            continue;
+          double sig, tau;
+          s.pair_traction(k, sig, tau);
+          const double dw =
+              s.p.stage[k] == static_cast<std::uint8_t>(PairStage::linked)
+                  ? 0.0 // completed this step: counters restarted (rare; k clamped at 1)
+                  : s.p.w_ij[k] + s.p.w_ji[k] - before[k];
+          if (-sig > s.prm.interaction.weld_p0)
+            w.work_under_pressure += dw;
+        }
+    }
+    w.gap_growth = (gap() - gap0) / d;
+    w.pull_reaction = s.groups[t.platen].reaction_y / (pull * t.area);
+    w.welded_area = s.bonds.welded_area;
+    const dem::PairCounts c = s.pair_counts();
+    w.welding = c.welding;
+    w.welded = s.bonds.welds_completed;
+    w.energy = s.energy_report();
+    for (std::size_t k = 0; k < s.p.size(); ++k)
+      if (s.p.stage[k] == static_cast<std::uint8_t>(PairStage::welding))
+        w.side_work += 0.5 * (s.p.w_ij[k] + s.p.w_ji[k]);
+    for (std::size_t el : t.bottom_face)
+      w.element_work += 0.5 * s.e.w_plastic[el];
+    for (std::size_t el : t.top_face)
+      w.element_work += 0.5 * s.e.w_plastic[el];
+    return w;
+  }
+
+  TEST_P(Bonds, WeldingAboveThresholdFollowsPlasticWorkAndCarriesTension)
+  {
+    const PlaneState ps = GetParam();
+    const double pressure = 250e6, pull = 20e6; // contact sigma = sqrt(3) p = 433 MPa > p0
+    // W_weld chosen so that about half of the interface welds (plane stress does
+    // about 2.5 times more plastic work in the interface rows here)
+    const double W = ps == PlaneState::plane_stress ? 100e6 : 40e6;
+    const WeldRun w = press_shear_pull(ps, true, pressure, pull, W);
+    const WeldRun u = press_shear_pull(ps, false, pressure, pull, W);
+    std::printf("%s: welded area %.4e m^2 = %.3f faces; pair work under p > p0 / W_weld %.3f "
+                "faces; welding %zu, completed %zu; gap growth under %.0f MPa pull: welded "
+                "%.4f d, unwelded %.4f d; platen reaction / pull %.3f; side work %.3e, "
+                "element work %.3e J/m^3 (interface rows); energy balance %.2e of the work\n",
+                name(ps), w.welded_area, w.welded_area / w.s0, w.work_under_pressure / W,
+                w.welding, w.welded, pull / 1e6, w.gap_growth, u.gap_growth, w.pull_reaction,
+                w.side_work, w.element_work, w.energy.balance() / w.energy.external);
+    // Eq. 4 with a constant W_weld: the welded fraction is the pair plastic work
+    // gained under -sigma > p0 over W_weld; 1 % (the issue) -- the two differ only by
+    // the clamp at k = 1, and no pair completes with these parameters
+    for (const auto *r : {&w.energy, &u.energy})
+      std::printf("  energy: kinetic %.3e elastic %.3e plastic %.3e damping %.3e fracture %.3e "
+                  "friction %.3e welding %.3e external %.3e (closure diagnostic %.3e, balance %.3e)\n",
+                  r->kinetic, r->elastic, r->plastic, r->damping, r->fracture, r->friction,
+                  r->welding, r->external, r->closure, r->balance());
+    EXPECT_GT(w.welding, 0u);
+    EXPECT_EQ(w.welded, 0u);
+    EXPECT_NEAR(w.welded_area / w.s0, w.work_under_pressure / W, 0.01 * w.welded_area / w.s0);
+    EXPECT_EQ(u.welded_area, 0.0);
+    // the joint carries the pull: the platen is in equilibrium with it (5 %: the
+    // oscillation left by the damped load reversal) and the gap opens by the
+    // elastic stretch of partial welds only (< 0.02 d; the blocks' own elastic
+    // stretch at 20 MPa is 0.001 d); unwelded, the top block leaves (> 0.2 d)
+    EXPECT_NEAR(w.pull_reaction, -1.0, 0.05);
+    EXPECT_LT(w.gap_growth, 0.02);
+    EXPECT_GT(u.gap_growth, 0.2);
+    // energy balance with welding and friction (the issue: 1 % of the work)
+    EXPECT_LT(std::abs(w.energy.balance()), 0.01 * w.energy.external);
+    EXPECT_LT(std::abs(u.energy.balance()), 0.01 * u.energy.external);
+  }
+
+  INSTANTIATE_TEST_SUITE_P(PlaneState, Bonds,
+                           ::testing::Values(PlaneState::plane_stress, PlaneState::plane_strain));
+} // namespace
