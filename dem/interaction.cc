@@ -50,8 +50,8 @@ namespace dem
   {
     if (!record_events)
       return;
-    events.push_back(
-        BondEvent{step_count, p.i[k], p.j[k], kind, w, opening, 0.5 * (p.s_ij[k] + p.s_ji[k])});
+    events.push_back(BondEvent{step_count, p.i[k], p.j[k], kind, w, opening, p.eps_fract[k],
+                               0.5 * (p.s_ij[k] + p.s_ji[k])});
   }
 
   // Elastic energy of one pair (see elastic_energy()): lattice pairs measure their
@@ -157,7 +157,8 @@ namespace dem
       if (in_lattice(p.stage[k]))
         continue;
       const int a = p.i[k], b = p.j[k];
-      const bool welding = p.stage[k] == stage_of(PairStage::welding);
+      // a partial pair (welding or breaking) acts through its bond at any distance
+      const bool welding = p.stage[k] != stage_of(PairStage::unlinked);
       const double rs = e.radius[a] + e.radius[b], rn = p.r[k], r_old = rn - dr_[k];
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
       double dr = dr_[k], du = du_[k];
@@ -260,8 +261,8 @@ namespace dem
   void System::interaction_pair(std::size_t k)
   {
     std::uint8_t stage = p.stage[k];
-    const bool lattice = in_lattice(stage);
-    if (!lattice && !active_[k])
+    const bool lattice = in_lattice(stage); // false: linked pairs take the fast path
+    if (!active_[k])
       return;
     const InteractionParameters &ip = prm.interaction;
     const int a = p.i[k], b = p.j[k];
@@ -326,37 +327,41 @@ namespace dem
         if (k1 >= 1.0)
           link_events_.push_back(k);
       }
-      else if (ip.fracture && stage == stage_of(PairStage::welding) && sig > 0.0)
+      else if (stage == stage_of(PairStage::breaking) ||
+               (ip.fracture && stage == stage_of(PairStage::welding) && sig > 0.0))
       {
-        // a partial weld pulled open loses its bonded part by Eq. 7
+        // Eq. 7: k_link falls with the opening and sliding strain (a partial weld
+        // pulled open loses its bonded part the same way)
+        const double de = fracture_increment(dr_[k], du_[k], p.r[k]);
         const double k0 = p.k_link[k];
-        const double k1 =
-            std::max(0.0, k0 - fracture_increment(dr_[k], du_[k], p.r[k]) / ip.eps_fract_max);
+        const double k1 = std::max(0.0, k0 - de / ip.eps_fract_max);
+        p.eps_fract[k] += de;
         set_k(k1, energy.fracture);
         bonds.broken_area += (k0 - k1) * p.area0[k];
         if (k1 <= 0.0)
         {
+          // fully broken: an unlinked contact; compression kept, the shear is the
+          // unbonded part's friction state; the work counters restart
           const double e0u = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+          const bool was_breaking = stage == stage_of(PairStage::breaking);
           p.stage[k] = stage = stage_of(PairStage::unlinked);
           p.k_link[k] = 0.0;
-          sa = sb = 0.0; // open: no compression to keep
-          ta = tb = 0.0;
+          if (sig >= 0.0)
+            sa = sb = ta = tb = 0.0;
+          else
+          {
+            sa = std::min(sa, 0.0), sb = std::min(sb, 0.0);
+            ta = tb = clamp_abs(tf, mu * -sig);
+          }
           p.w_ij[k] = p.w_ji[k] = 0.0;
           energy.fracture += e0u - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+          if (was_breaking)
+          {
+            ++bonds.breaks_completed;
+            record(BondEvent::break_completed, k, 0.0, std::log(p.r[k] / p.r_onset[k]));
+          }
         }
       }
-    }
-    else
-    {
-      // breaking (Eq. 7): k_link falls with the opening and sliding strain
-      const double de = fracture_increment(dr_[k], du_[k], p.r[k]);
-      const double k0 = p.k_link[k];
-      const double k1 = std::max(0.0, k0 - de / ip.eps_fract_max);
-      p.eps_fract[k] += de;
-      set_k(k1, energy.fracture);
-      bonds.broken_area += (k0 - k1) * p.area0[k];
-      if (k1 <= 0.0)
-        break_events_.push_back(k);
     }
     p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb, p.tau_f[k] = tf;
 
@@ -390,42 +395,36 @@ namespace dem
     e.torque[b] += p.q_ji[k] * tq;
   }
 
-  // Changes of the lattice: broken pairs leave it (unlinked, compression kept,
-  // shear = the friction state), fully welded pairs join it (linked, reference
-  // vector = the current one, work counters from zero). The elements' volume
-  // measures restart; the elastic energy this re-measures is booked to fracture
-  // or welding.
+  // Changes of the lattice: pairs that begin breaking leave it (Eq. 6), fully
+  // welded pairs join it (linked, reference vector = the current one, work counters
+  // from zero). The elements' volume measures restart; the elastic energy this
+  // re-measures is booked to fracture or welding.
   void System::apply_bond_events()
   {
-    const double mu = prm.interaction.friction;
     auto restart = [this](std::size_t el)
     {
-      reset_side_weights(el);
+      reset_side_weights(el, false); // inside the measured difference below
       e.volume_measure[el] = static_cast<std::uint8_t>(VolumeMeasure::pairs);
     };
     double u0 = elastic_energy();
-    if (!break_events_.empty())
+    if (!onset_events_.empty())
     {
-      for (std::size_t k : break_events_)
+      for (std::size_t k : onset_events_)
       {
-        const double sig = 0.5 * (p.s_ij[k] + p.s_ji[k]);
-        p.stage[k] = stage_of(PairStage::unlinked);
-        p.k_link[k] = 0.0;
-        if (sig >= 0.0)
-          p.s_ij[k] = p.s_ji[k] = p.t_ij[k] = p.t_ji[k] = 0.0;
-        else
-        {
-          p.s_ij[k] = std::min(p.s_ij[k], 0.0);
-          p.s_ji[k] = std::min(p.s_ji[k], 0.0);
-          p.t_ij[k] = p.t_ji[k] = clamp_abs(p.tau_f[k], mu * -sig);
-        }
-        p.w_ij[k] = p.w_ji[k] = 0.0;
+        // Eq. 6: breaking begins; the pair leaves the lattice with its side values
+        // and from the next step transmits k_link of its tension and bonded shear
+        p.stage[k] = stage_of(PairStage::breaking);
+        p.k_link[k] = 1.0;
+        p.tau_f[k] = 0.5 * (p.t_ij[k] + p.t_ji[k]);
+        p.eps_fract[k] = 0.0;
+        p.w_onset[k] = std::max(p.w_ij[k], p.w_ji[k]);
+        p.r_onset[k] = p.r[k];
         restart(p.i[k]);
         restart(p.j[k]);
-        ++bonds.breaks_completed;
-        record(BondEvent::break_completed, k, 0.0, std::log(p.r[k] / p.r_onset[k]));
+        ++bonds.breaks_started;
+        record(BondEvent::break_started, k, p.w_onset[k], 0.0);
       }
-      break_events_.clear();
+      onset_events_.clear();
       update_topology();
       const double u1 = elastic_energy();
       energy.fracture += u0 - u1;

@@ -1,7 +1,10 @@
 #include "specimen.h"
 
+#include "fragments.h"
+
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -47,8 +50,40 @@ namespace dem
     sys.prm = dem_prm;
     const HexGeometry g(dem_prm.element_size, mat.density);
     const std::size_t nx = sp.width_elements, ny = sp.height_rows;
+    if (2 * sp.notch_depth + 2 > nx)
+      throw std::invalid_argument("Specimen/Notch depth must leave at least 2 elements of the "
+                                  "section (<= (Width elements - 2) / 2)");
+    if (sp.to_failure && 2 * (sp.platen_rows + sp.grip_rows) + 4 > ny)
+      throw std::invalid_argument("Specimen/Grip rows: 2 * (Platen rows + Grip rows) + 4 must "
+                                  "not exceed Height rows");
     add_hex_block(sys.e, nx, ny, 0.0, 0.0, g, Origin::lower);
+    // the lattice index (row * nx + col) of every element, kept through the notch
+    std::vector<std::size_t> site(sys.e.size());
+    for (std::size_t k = 0; k < site.size(); ++k)
+      site[k] = k;
+    if (sp.notch_depth > 0)
+    {
+      std::vector<char> keep(sys.e.size(), 1);
+      for (std::size_t col = 0; col < nx; ++col)
+        if (col < sp.notch_depth || col >= nx - sp.notch_depth)
+          keep[(ny / 2) * nx + col] = 0;
+      sys.e.compact(keep);
+      std::size_t m = 0;
+      for (std::size_t k = 0; k < keep.size(); ++k)
+        if (keep[k])
+          site[m++] = k;
+      site.resize(m);
+    }
+    for (std::size_t k = 0; k < site.size(); ++k)
+    {
+      const std::size_t row = site[k] / nx;
+      if (row < sp.platen_rows + sp.grip_rows || row >= ny - sp.platen_rows - sp.grip_rows)
+        sys.e.no_fracture[k] = sp.grip_rows > 0 ? 1 : 0;
+    }
     link_neighbours(sys.e, sys.p, sys.box, g);
+    std::vector<std::size_t> index_of(nx * ny, SIZE_MAX); // lattice site -> element
+    for (std::size_t k = 0; k < site.size(); ++k)
+      index_of[site[k]] = k;
 
     const double h0 = static_cast<double>(ny - 1) * g.d * std::sqrt(3.0) / 2.0;
     const double sign = sp.mode == LoadMode::tension ? 1.0 : -1.0;
@@ -69,27 +104,46 @@ namespace dem
     for (std::size_t row = 0; row < ny; ++row)
       for (std::size_t col = 0; col < nx; ++col)
       {
-        const std::size_t k = row * nx + col;
+        const std::size_t k = index_of[row * nx + col];
+        if (k == SIZE_MAX)
+          continue;
         if (row < sp.platen_rows)
           bottom.members.push_back(k);
         else if (row >= ny - sp.platen_rows)
           top.members.push_back(k);
       }
     const std::size_t gb = sys.add_group(bottom), gt = sys.add_group(top);
+    sys.record_events = sp.to_failure;
     sys.setup();
+    const auto platen_gap = [&]()
+    {
+      double yt = 0, yb = 0;
+      for (auto k : sys.groups[gt].members)
+        yt += sys.e.y[k];
+      for (auto k : sys.groups[gb].members)
+        yb += sys.e.y[k];
+      return (yt - yb) / static_cast<double>(sys.groups[gt].members.size());
+    };
+    const double gap0 = platen_gap();
 
     // interior: the middle half in X and in Y
     const std::size_t r1 = ny / 4, r2 = ny - 1 - ny / 4, c1 = nx / 4, c2 = nx - 1 - nx / 4;
     std::vector<std::size_t> interior, row_lo, row_hi, col_lo, col_hi, mid_row;
+    auto add = [&](std::vector<std::size_t> &v, std::size_t row, std::size_t col)
+    {
+      const std::size_t k = index_of[row * nx + col];
+      if (k != SIZE_MAX)
+        v.push_back(k);
+    };
     for (std::size_t row = r1; row <= r2; ++row)
       for (std::size_t col = c1; col <= c2; ++col)
-        interior.push_back(row * nx + col);
+        add(interior, row, col);
     for (std::size_t col = c1; col <= c2; ++col)
-      row_lo.push_back(r1 * nx + col), row_hi.push_back(r2 * nx + col);
+      add(row_lo, r1, col), add(row_hi, r2, col);
     for (std::size_t row = r1; row <= r2; ++row)
-      col_lo.push_back(row * nx + c1), col_hi.push_back(row * nx + c2);
+      add(col_lo, row, c1), add(col_hi, row, c2);
     for (std::size_t col = 0; col < nx; ++col)
-      mid_row.push_back((ny / 2) * nx + col);
+      add(mid_row, ny / 2, col);
     auto mean = [&](const std::vector<std::size_t> &ids, const Vec &v)
     {
       double s = 0;
@@ -149,36 +203,75 @@ namespace dem
       }
       r.section_nominal = -sign * force / (width0 * thickness);
       r.section_true = -sign * force / (width * thick);
+      r.platen_strain = sign * (platen_gap() - gap0) / gap0;
+      r.breaking = sys.pair_counts().breaking;
+      r.broken = sys.bonds.breaks_completed;
       r.energy = sys.energy_report();
       res.rows.push_back(r);
       if (progress)
         progress(static_cast<double>(sys.step_count) / static_cast<double>(nsteps), r);
     };
 
+    // the platens in different bonded pieces (pairs with k_link > 0.5)
+    auto separated = [&]()
+    {
+      const Components c = bonded_components(sys);
+      return c.label[sys.groups[gt].members.front()] != c.label[sys.groups[gb].members.front()];
+    };
     const auto t0 = std::chrono::steady_clock::now();
     record();
+    SpecimenSummary &sm = res.summary;
+    std::size_t steps_done = 0;
     for (std::size_t s = 0; s < nsteps; ++s)
     {
       sys.step();
+      steps_done = s + 1;
       if ((s + 1) % every == 0 || s + 1 == nsteps)
       {
         record();
-        const auto &en = res.rows.back().energy;
-        if (!std::isfinite(en.kinetic) || !std::isfinite(en.elastic))
+        const SpecimenRow &r = res.rows.back();
+        if (!std::isfinite(r.energy.kinetic) || !std::isfinite(r.energy.elastic))
           throw std::runtime_error(
               "specimen_test: the run became unstable (non-finite energy) at step " +
               std::to_string(s + 1));
+        if (r.section_nominal > sm.ultimate_stress)
+          sm.ultimate_stress = r.section_nominal, sm.strain_at_ultimate = r.platen_strain;
+        if (sp.to_failure && r.broken > 0 &&
+            r.section_nominal < sp.failure_force_fraction * sm.ultimate_stress &&
+            separated())
+        {
+          sm.failed = true;
+          sm.failure_strain = r.platen_strain;
+          break;
+        }
       }
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    SpecimenSummary &sm = res.summary;
     sm.elements = sys.e.size();
     sm.pairs = sys.p.size();
-    sm.steps = nsteps;
+    sm.steps = steps_done;
     sm.wall_s = wall;
-    sm.element_steps_per_s = static_cast<double>(nsteps) * static_cast<double>(sm.elements) / wall;
+    sm.element_steps_per_s =
+        static_cast<double>(steps_done) * static_cast<double>(sm.elements) / wall;
+    sm.breaks_started = sys.bonds.breaks_started;
+    sm.breaks_completed = sys.bonds.breaks_completed;
+    sm.fracture_energy = sys.energy.fracture;
+    {
+      double w = 0;
+      std::size_t nw = 0;
+      for (const BondEvent &ev : sys.events)
+        if (ev.kind == BondEvent::break_started)
+          w += ev.w_max, ++nw;
+      sm.plastic_work_at_fracture = nw ? w / static_cast<double>(nw) : 0.0;
+      const Components c = bonded_components(sys);
+      for (std::size_t sz : c.size)
+        sm.pieces += sz > 1;
+      sm.platens_separated = c.label[sys.groups[gt].members.front()] !=
+                             c.label[sys.groups[gb].members.front()];
+    }
+    res.events = sys.events;
     sm.time_step = sys.dt();
     sm.stability_bound = sys.critical_time_step();
     fit_specimen(res.rows, mat, dem_prm.plane_state, sm);
@@ -255,13 +348,16 @@ namespace dem
     os << std::setprecision(10);
     os << "time_s,strain,stress_Pa,lateral_strain,plastic_strain,sigma_zz_Pa,sigma_eq_Pa,"
           "section_stress_nominal_Pa,section_stress_true_Pa,kinetic_J,elastic_J,plastic_J,"
-          "damping_J,external_work_J,energy_balance_J,lateral_stress_Pa,closure_work_J\n";
+          "damping_J,external_work_J,energy_balance_J,lateral_stress_Pa,closure_work_J,"
+          "platen_strain,fracture_J,friction_J,welding_J,breaking_pairs,broken_pairs\n";
     for (const auto &r : rows)
       os << r.time << ',' << r.strain << ',' << r.stress << ',' << r.lateral_strain << ','
          << r.eps_p << ',' << r.szz << ',' << r.seq << ',' << r.section_nominal << ','
          << r.section_true << ',' << r.energy.kinetic << ',' << r.energy.elastic << ','
          << r.energy.plastic << ',' << r.energy.damping << ',' << r.energy.external << ','
-         << r.energy.balance() << ',' << r.lateral_stress << ',' << r.energy.closure << '\n';
+         << r.energy.balance() << ',' << r.lateral_stress << ',' << r.energy.closure << ','
+         << r.platen_strain << ',' << r.energy.fracture << ',' << r.energy.friction << ','
+         << r.energy.welding << ',' << r.breaking << ',' << r.broken << '\n';
     return os.str();
   }
 
@@ -277,7 +373,10 @@ namespace dem
       os << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
     };
     os << "  \"plane_state\": \"" << (pe ? "plane strain" : "plane stress") << "\",\n";
-    os << "  \"load\": \"" << (sp.mode == LoadMode::tension ? "tension" : "compression") << "\",\n";
+    os << "  \"load\": \""
+       << (sp.mode == LoadMode::compression ? "compression"
+                                             : (sp.to_failure ? "tension to failure" : "tension"))
+       << "\",\n";
     os << "  \"face_area\": \"" << (dem.face_area == FaceArea::current ? "current" : "reference")
        << "\",\n";
     os << "  \"measured_on\": \"interior elements (middle half in X and Y)\",\n";
@@ -298,6 +397,23 @@ namespace dem
     kv("input_poisson_ratio", mat.poisson_ratio);
     kv("input_yield_stress_Pa", mat.yield_stress);
     kv("input_hardening_modulus_Pa", mat.hardening_modulus);
+    if (sp.to_failure)
+    {
+      os << "  \"failed\": " << (s.failed ? "true" : "false") << ",\n";
+      kv("failure_strain", s.failure_strain);
+      kv("ultimate_stress_Pa", s.ultimate_stress);
+      kv("strain_at_ultimate", s.strain_at_ultimate);
+      kv("plastic_work_at_fracture_J_per_m3", s.plastic_work_at_fracture);
+      kv("breaks_started", static_cast<double>(s.breaks_started));
+      kv("breaks_completed", static_cast<double>(s.breaks_completed));
+      kv("pieces", s.pieces);
+      os << "  \"platens_separated\": " << (s.platens_separated ? "true" : "false") << ",\n";
+      kv("fracture_energy_J", s.fracture_energy);
+    }
+    const InteractionParameters &ip = dem.interaction;
+    kv("friction_coefficient", ip.friction);
+    kv("w_fract_J_per_m3", ip.w_fract);
+    kv("eps_fract_max", ip.eps_fract_max);
     kv("time_step_s", s.time_step);
     kv("stability_bound_s", s.stability_bound);
     kv("elements", static_cast<double>(s.elements));

@@ -36,6 +36,16 @@ namespace dem
     double strain_rate = 2e4;         // 1/s, after the ramp
     double ramp_time = 2e-7;          // s, smooth start of the platen velocity
     unsigned int output_points = 400; // rows of stress_strain.csv
+    /// Tension to failure: the run stops when the section force has fallen below
+    /// failure_force_fraction of its maximum (or at final_strain).
+    bool to_failure = false;
+    double failure_force_fraction = 0.05;
+    /// Rows next to each platen whose pairs never start breaking (grips): without
+    /// them the specimen tears off at the platen row, the stiffest transition.
+    unsigned int grip_rows = 0;
+    /// Elements removed from each free face at mid-height (a notch that places the
+    /// failure; a perfect specimen breaks near both grips at once).
+    unsigned int notch_depth = 0;
   };
 
   struct SpecimenRow
@@ -43,6 +53,8 @@ namespace dem
     double time, strain, stress, lateral_strain, lateral_stress, eps_p, axial_plastic, szz, seq;
     double section_nominal; ///< section force / (initial width x thickness)
     double section_true;    ///< section force / (current width x current thickness), mid-height
+    double platen_strain;   ///< change of the platen separation / initial separation
+    std::size_t breaking, broken; ///< pairs breaking now; pairs fully broken so far
     EnergyReport energy;
   };
 
@@ -54,12 +66,21 @@ namespace dem
            plastic_lateral_ratio = 0, energy_balance_error = 0, max_work = 0;
     std::size_t elements = 0, pairs = 0, steps = 0;
     double wall_s = 0, element_steps_per_s = 0, time_step = 0, stability_bound = 0;
+    // tension to failure
+    bool failed = false;
+    double failure_strain = 0, ultimate_stress = 0, strain_at_ultimate = 0;
+    double plastic_work_at_fracture = 0; ///< mean max side work of the pairs at Eq. 6 onset
+    std::size_t breaks_started = 0, breaks_completed = 0;
+    int pieces = 0;              ///< bonded pieces with more than one element
+    bool platens_separated = false; ///< the two platens lie in different pieces
+    double fracture_energy = 0;
   };
 
   struct SpecimenResult
   {
     std::vector<SpecimenRow> rows;
     SpecimenSummary summary;
+    std::vector<BondEvent> events; ///< tension to failure: the fracture events
   };
 
   /// Runs the test. progress(fraction, row) is called at every output point.

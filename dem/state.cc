@@ -16,6 +16,31 @@ namespace dem
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
     volume_measure.resize(n, 0);
+    no_fracture.resize(n, 0);
+  }
+
+  void Elements::compact(const std::vector<char> &keep)
+  {
+    std::size_t m = 0;
+    const std::size_t n = size();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (!keep[k])
+        continue;
+      if (m != k)
+      {
+        gid[m] = gid[k], origin[m] = origin[k], group[m] = group[k];
+        volume_measure[m] = volume_measure[k], no_fracture[m] = no_fracture[k];
+        for (Vec *v : {&x,      &y,       &vx,       &vy,      &theta,   &omega,       &dx,
+                       &dy,     &dtheta,  &fx,       &fy,      &torque,  &radius,      &volume0,
+                       &mass,   &inv_mass, &inertia, &inv_inertia, &weight, &sxx, &syy, &sxy,
+                       &szz,    &eps_p,   &w_plastic, &ln_j,   &eps_zz_p, &p_side})
+          (*v)[m] = (*v)[k];
+      }
+      ++m;
+    }
+    resize(m);
+    n_local = m;
   }
 
   void Pairs::resize(std::size_t n)

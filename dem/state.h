@@ -43,14 +43,20 @@ namespace dem
     Vec eps_zz_p;  // out-of-plane plastic strain (thickness change in plane stress)
     Vec p_side;    // volumetric part P of the side values (sum of D dsm, mapped by returns)
     std::vector<std::uint8_t> volume_measure; // dem::VolumeMeasure used in the last step
+    /// 1: the pairs of this element never start breaking (grips of a specimen; the
+    /// handshake zone of the coupling is elastic)
+    std::vector<std::uint8_t> no_fracture;
 
     void resize(std::size_t n);
+    /// Keeps the elements with keep[k] != 0, in order (before pairs are made;
+    /// n_local becomes the new size).
+    void compact(const std::vector<char> &keep);
   };
 
   /// Life of a pair (DESIGN.md 3.2): unlinked -> welding -> linked -> breaking ->
-  /// unlinked. Linked and breaking pairs belong to the lattice (the element's linked
-  /// neighbourhood: fabric, volume measure, D terms); unlinked and welding pairs are
-  /// contacts. The order of the values is used by in_lattice().
+  /// unlinked. Only linked pairs belong to the lattice (the element's linked
+  /// neighbourhood: fabric, volume measure, D terms); the others are contacts with
+  /// a bonded fraction k_link (0 for unlinked).
   enum class PairStage : std::uint8_t
   {
     linked = 0,
@@ -61,7 +67,7 @@ namespace dem
 
   inline bool in_lattice(std::uint8_t stage)
   {
-    return stage <= static_cast<std::uint8_t>(PairStage::breaking);
+    return stage == static_cast<std::uint8_t>(PairStage::linked);
   }
 
   struct Pairs

@@ -224,6 +224,7 @@ namespace dem
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
+    fresh_metric_.resize(n, 0);
     elem_pair_start_.assign(n + 1, 0);
     for (std::size_t k = 0; k < np; ++k)
       ++elem_pair_start_[p.i[k] + 1], ++elem_pair_start_[p.j[k] + 1];
@@ -310,8 +311,6 @@ namespace dem
           const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
           double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
           double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
-          if (p.stage[k] == static_cast<std::uint8_t>(PairStage::breaking))
-            effective_sides(p.k_link[k], p.tau_f[k], s1, s2, t1, t2);
           const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
           const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
           acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax,
@@ -384,7 +383,17 @@ namespace dem
       const bool first = static_cast<std::size_t>(p.i[pk]) == k;
       const double w = first ? pw_a_[pk] : pw_b_[pk];
       const double beta = dl / w;
-      (first ? beta_a_ : beta_b_)[pk] = beta;
+      double &slot = (first ? beta_a_ : beta_b_)[pk];
+      if (fresh_metric_[k])
+      {
+        // the weights go live: book the re-measured spring energy
+        const double e0 = pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
+                                      e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        slot = beta;
+        energy.remeasure += e0 - pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
+                                             e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+      }
+      slot = beta;
     }
     return true;
   }
@@ -422,9 +431,10 @@ namespace dem
       }
       else if (plane_strain && nlinked_[k] >= 3 && metric_ln_j(k, lnj))
         measure = VolumeMeasure::metric;
+      fresh_metric_[k] = 0;
       if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) &&
           measure != VolumeMeasure::metric)
-        reset_side_weights(k);
+        reset_side_weights(k, true);
 
       double dsm, dszz;
       if (measure != VolumeMeasure::pairs && previous == static_cast<std::uint8_t>(measure))
@@ -467,7 +477,12 @@ namespace dem
       {
         if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) ||
             measure == VolumeMeasure::metric)
-          reset_side_weights(k); // the pair-based closure acts with uniform weights
+        {
+          // the pair-based closure acts with uniform weights; weights written by
+          // metric_ln_j this step were never live
+          reset_side_weights(k, previous == static_cast<std::uint8_t>(VolumeMeasure::metric));
+          fresh_metric_[k] = measure == VolumeMeasure::metric;
+        }
         dsm = A / (3.0 - D * (f + mc_.c_zz));
         dszz = mc_.c_zz * D * dsm;
       }
@@ -477,7 +492,13 @@ namespace dem
         e.ln_j[k] += 2.0 / f * A / two_g;
       // a metric element whose weights were just reset keeps the pair-based step;
       // next step it continues with the metric closure
-      e.volume_measure[k] = static_cast<std::uint8_t>(measure);
+      if (previous != static_cast<std::uint8_t>(measure))
+      {
+        const double e0 = volumetric_energy_density(k, e.p_side[k], e.szz[k]);
+        e.volume_measure[k] = static_cast<std::uint8_t>(measure);
+        energy.remeasure +=
+            e.volume0[k] * (e0 - volumetric_energy_density(k, e.p_side[k], e.szz[k]));
+      }
       dsm_[k] = no_d ? 0.0 : dsm;
       const double p_old = e.p_side[k];
       e.p_side[k] += D * dsm_[k];
@@ -495,12 +516,21 @@ namespace dem
     }
   }
 
-  void System::reset_side_weights(std::size_t k)
+  void System::reset_side_weights(std::size_t k, bool book)
   {
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
-      (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk] = 1.0;
+      double &beta = (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk];
+      if (book && beta != 1.0)
+      {
+        const double e0 = pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
+                                      e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        beta = 1.0;
+        energy.remeasure += e0 - pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
+                                             e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+      }
+      beta = 1.0;
     }
   }
 
@@ -535,17 +565,6 @@ namespace dem
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
       p.q_ij[k] = q0a + qa * de_a;
       p.q_ji[k] = q0b + qb * de_b;
-      if (p.stage[k] == static_cast<std::uint8_t>(PairStage::breaking))
-      {
-        // the unbonded part's friction state: springs in series, Coulomb's cap
-        const double tf = p.tau_f[k] + two_g * du / (qa + qb);
-        const double lim = prm.interaction.friction * std::max(-0.5 * (sa + sb), 0.0);
-        const double tf1 = std::max(-lim, std::min(lim, tf));
-        const double v = e.volume0[a] * pw_a_[k] + e.volume0[b] * pw_b_[k];
-        energy.friction += (1.0 - p.k_link[k]) * v * (tf * tf - tf1 * tf1) / (4.0 * mc_.G);
-        p.tau_f[k] = tf1;
-        effective_sides(p.k_link[k], tf1, sa, sb, ta, tb); // what the pair transmits
-      }
       const double nx = p.nx[k], ny = p.ny[k];
       const double wa = pw_a_[k], wb = pw_b_[k];
       // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
@@ -763,17 +782,9 @@ namespace dem
                           aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-      if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract)
-      {
-        // Eq. 6: onset of breaking; from the next step k_link falls by Eq. 7
-        p.stage[k] = static_cast<std::uint8_t>(PairStage::breaking);
-        p.tau_f[k] = 0.5 * (ta + tb);
-        p.eps_fract[k] = 0.0;
-        p.w_onset[k] = std::max(p.w_ij[k], p.w_ji[k]);
-        p.r_onset[k] = p.r[k];
-        ++bonds.breaks_started;
-        record(BondEvent::break_started, k, p.w_onset[k], 0.0);
-      }
+      if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
+          !(e.no_fracture[a] | e.no_fracture[b]))
+        onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
 
       double area = p.area0[k] * p.weight[k];
       if (current_area)
@@ -814,7 +825,7 @@ namespace dem
     contact_pass();
     return_pass();
     correction_force_pass();
-    if (!link_events_.empty() || !break_events_.empty())
+    if (!link_events_.empty() || !onset_events_.empty())
       apply_bond_events();
     for (auto &g : groups)
     {
@@ -1020,6 +1031,7 @@ namespace dem
     r.fracture = energy.fracture;
     r.friction = energy.friction;
     r.welding = energy.welding;
+    r.remeasure = energy.remeasure;
     r.damping = energy.damping;
     r.external = energy.external;
     return r;

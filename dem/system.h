@@ -31,15 +31,20 @@ namespace dem
     double fracture = 0.0; // released by bonds breaking (Eq. 7 and the unlinking step)
     double friction = 0.0; // dissipated by Coulomb slip and contact opening
     double welding = 0.0;  // released (> 0) or stored (< 0) when bonds form (Eq. 4)
+    /// Elastic energy re-measured when an element's volume measure changes (after
+    /// its linked neighbourhood lost or gained a pair): the measures are different
+    /// potentials, the change is booked here (> 0: released)
+    double remeasure = 0.0;
   };
 
   struct EnergyReport
   {
     double kinetic = 0, elastic = 0, plastic = 0, damping = 0, external = 0, closure = 0;
-    double fracture = 0, friction = 0, welding = 0;
+    double fracture = 0, friction = 0, welding = 0, remeasure = 0;
     double balance() const
     {
-      return kinetic + elastic + plastic + damping + fracture + friction + welding - external;
+      return kinetic + elastic + plastic + damping + fracture + friction + welding + remeasure -
+             external;
     }
   };
 
@@ -71,6 +76,7 @@ namespace dem
     Kind kind;
     double w_max;   ///< max side plastic work (break_started), J/m^3
     double opening; ///< ln(r / r_onset) (break_completed)
+    double eps_fract; ///< sum of the Eq. 7 increments since the onset (break_completed)
     double sigma;   ///< mean normal specific force of the pair, Pa
   };
 
@@ -157,7 +163,7 @@ namespace dem
     void kinematics_pass();
     void volume_closure_pass();
     bool metric_ln_j(std::size_t k, double &lnj);
-    void reset_side_weights(std::size_t k);
+    void reset_side_weights(std::size_t k, bool book);
     void split_pass();
     void return_pass();
     void correction_force_pass();
@@ -203,12 +209,13 @@ namespace dem
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return
     std::vector<int> nlinked_;
+    std::vector<std::uint8_t> fresh_metric_; // metric weights not yet live (book their start)
     // contacts
     ContactSearch search_;
     std::size_t n_contact_pairs_ = 0;           // pairs not in the lattice
     Vec cgxx_, cgxy_, cgyy_;                    // contact fabric of the step
     std::vector<char> active_;                  // contact pair touching this step
-    std::vector<std::size_t> link_events_, break_events_;
+    std::vector<std::size_t> link_events_, onset_events_;
     std::vector<std::uint64_t> keys_;           // scratch of sync_contacts
     std::vector<std::size_t> key_index_;
   };

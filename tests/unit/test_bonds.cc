@@ -247,6 +247,91 @@ namespace
     EXPECT_LT(std::abs(u.energy.balance()), 0.01 * u.energy.external);
   }
 
+  // The paper's point (section 2.3): pairs welded under high compressive stress in
+  // hardened material sit at a local stress a stress-based criterion calls
+  // fracture, but their plastic-work counters start at zero, so the dissipative
+  // criterion keeps them. Material pre-hardened to eps_p = 0.25 (sigma_y 585 MPa);
+  // the stress criterion equivalent to W_fract = 141 MJ/m^3 is the flow stress at
+  // that work: 360 e + 450 e^2 = 141 MJ/m^3 at e = 0.288, sigma_y = 619 MPa, applied to
+  // the local tensor at the face (DESIGN.md 3.6), the one the paper's refs. 34, 46
+  // use for stress-based criteria.
+  TEST_P(Bonds, DissipativeCriterionKeepsFreshWeldsThatAStressCriterionWouldBreak)
+  {
+    const PlaneState ps = GetParam();
+    dem::System s;
+    s.material = test::bronze();
+    s.prm.plane_state = ps;
+    s.prm.damping_ratio = 0.1;
+    s.record_events = true;
+    auto &ip = s.prm.interaction;
+    ip.friction = 1.0;                // sticking interface: the blocks shear plastically
+    ip.weld_w0 = ip.weld_w1 = 5e6;    // welds complete within the run
+    const double w_fract = ip.w_fract; // the paper's 141 MJ/m^3
+    const double pressure = 400e6;    // contact sigma = sqrt(3) p = 693 MPa > p0
+    test::TwoBlocks t = test::make_two_blocks(s, 12, 4, 4, pressure, 20e-9);
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      s.e.eps_p[k] = 0.25;
+    const dem::HardeningCurve &h = s.hardening();
+    // eps_s with W(eps_s) = W_fract for linear hardening: 360 e + 450 e^2 = 141 MJ/m^3
+    const double sy0 = s.material.yield_stress, H = s.material.hardening_modulus;
+    const double eps_s = (-sy0 + std::sqrt(sy0 * sy0 + 2.0 * H * w_fract)) / H;
+    const double sigma_crit = h.stress(eps_s);
+    auto &base = s.groups[t.base];
+    base.vx = 1.0;
+    base.ramp_start = 30e-9;
+    base.ramp_time = 10e-9;
+    const double t_end = 30e-9 + 10e-9 + 0.1 * s.prm.element_size / base.vx;
+    std::size_t stress_would_break = 0, welds = 0;
+    double min_seq = 1e300, max_w = 0.0;
+    std::size_t seen = 0;
+    while (s.time < t_end)
+    {
+      s.step();
+      for (; seen < s.events.size(); ++seen)
+      {
+        const dem::BondEvent &ev = s.events[seen];
+        if (ev.kind != dem::BondEvent::weld_completed)
+          continue;
+        ++welds;
+        // the pair at the moment it became linked
+        for (std::size_t k = 0; k < s.p.size(); ++k)
+          if (s.p.i[k] == ev.i && s.p.j[k] == ev.j)
+          {
+            const double seq =
+                std::max(s.side_equivalent_stress(k, 0), s.side_equivalent_stress(k, 1));
+            min_seq = std::min(min_seq, seq);
+            stress_would_break += seq >= sigma_crit;
+          }
+      }
+    }
+    // every welded pair is still linked at the end, its counters below W_fract
+    std::size_t still_linked = 0, broken = 0;
+    for (std::size_t k = 0; k < s.p.size(); ++k)
+    {
+      const bool cross = s.e.origin[s.p.i[k]] != s.e.origin[s.p.j[k]];
+      if (!cross)
+        continue;
+      if (s.p.stage[k] == static_cast<std::uint8_t>(PairStage::linked))
+      {
+        ++still_linked;
+        max_w = std::max(max_w, std::max(s.p.w_ij[k], s.p.w_ji[k]));
+      }
+      broken += s.p.stage[k] == static_cast<std::uint8_t>(PairStage::breaking);
+    }
+    std::printf("%s: %zu welds completed; local sigma_eq at linking >= %.1f MPa, stress "
+                "criterion %.1f MPa would break %zu of them at once; dissipative: %zu still "
+                "linked, %zu breaking, max pair work since linking %.2f MJ/m^3 (W_fract %.0f)\n",
+                name(ps), welds, min_seq / 1e6, sigma_crit / 1e6, stress_would_break,
+                still_linked, broken, max_w / 1e6, w_fract / 1e6);
+    // all 12 interface pairs weld, all at a local stress above the criterion (the
+    // compression of the weld itself: sigma_nn ~ -700 MPa), none breaks
+    ASSERT_EQ(welds, t.bottom_face.size());
+    EXPECT_EQ(stress_would_break, welds);
+    EXPECT_EQ(still_linked, welds);
+    EXPECT_EQ(broken, 0u);
+    EXPECT_LT(max_w, w_fract);
+  }
+
   INSTANTIATE_TEST_SUITE_P(PlaneState, Bonds,
                            ::testing::Values(PlaneState::plane_stress, PlaneState::plane_strain));
 } // namespace
