@@ -276,11 +276,17 @@ namespace dem
     {
       const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
       const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, tf);
+      const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       dwa = correct_side(a, nx, ny, sa, ta);
       dwb = correct_side(b, nx, ny, sb, tb);
       const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
       const double ds = sa - sb, dt = ta - tb;
-      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) +
+      // backward-Euler dissipation, as for linked pairs (System::correction_force_pass)
+      const bool be = prm.plane_state == PlaneState::plane_strain;
+      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) -
+                        (be ? pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
+                                          pb0 - pb1, 0.0)
+                            : 0.0) +
                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;
@@ -310,7 +316,8 @@ namespace dem
         tf = clamp_abs(tf, mu * std::max(-0.5 * (sa + sb), 0.0));
       energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
       const double sig = 0.5 * (sa + sb);
-      if (ip.welding && -sig > ip.weld_p0 && dwa + dwb > 0.0)
+      if (ip.welding && stage != stage_of(PairStage::breaking) && -sig > ip.weld_p0 &&
+          dwa + dwb > 0.0)
       {
         // Eqs. 4, 5: the pair welds in proportion to its plastic work
         if (stage == stage_of(PairStage::unlinked))

@@ -753,6 +753,7 @@ namespace dem
     const double dt = dt_;
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
+    const bool backward_euler = prm.plane_state == PlaneState::plane_strain;
     for (std::size_t k = 0; k < np; ++k)
     {
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
@@ -767,6 +768,7 @@ namespace dem
           map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
       const double spring0 =
           mapped ? pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]) : 0.0;
+      const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
       p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
       if (mapped)
@@ -777,8 +779,20 @@ namespace dem
         // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
         const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
         const double ds = sa - sb, dt = ta - tb;
+        // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
+        // correction itself: the drop alone counts the trial overshoot (first order in
+        // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
+        // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
+        // (subtracting their correction's energy too gave 0.41 % and 3.6 %). Plane
+        // strain only: the plane-stress map also holds the elastic sigma_zz
+        // corrections, whose energy is not an overshoot (the quasi-static shear of
+        // Bonds.Welding* went from 0.11 % to 1.55 % with it).
         energy.plastic += spring0 -
-                          pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) +
+                          pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                          (backward_euler ? pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta,
+                                                               tb0 - tb, p_trial_[a] - e.p_side[a],
+                                                               p_trial_[b] - e.p_side[b])
+                                          : 0.0) +
                           aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;

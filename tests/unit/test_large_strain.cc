@@ -27,6 +27,9 @@ namespace
     dem::Material m = test::bronze();
     m.hardening_modulus = hardening;
     s.prm.face_area = dem::FaceArea::current;
+    // isochoric flow to gamma = 0.5 with hardening does ~140 MJ/m^3 of plastic work,
+    // the paper's W_fract: this test is about the lattice's mean stress, not fracture
+    s.prm.interaction.fracture = false;
     test::make_lattice(s, 24, 24, false, false, m, ps);
     const std::size_t n = s.e.size();
     std::vector<std::size_t> inner;
