@@ -32,6 +32,22 @@ fdc_bad_input(malformed ${SCENE}/bad/malformed.prm "Line <3> of file")
 fdc_bad_input(unknown ${SCENE}/bad/unknown.prm "Densityy")
 fdc_bad_input(negative_modulus ${SCENE}/bad/negative_modulus.prm "Youngs modulus")
 fdc_bad_input(poisson ${SCENE}/bad/poisson.prm "Poisson ratio")
+fdc_bad_input(weld_pressures ${SCENE}/bad/weld_pressures.prm "Cold welding/Pressure 1")
+fdc_bad_input(fracture_strain ${SCENE}/bad/fracture_strain.prm "Fracture strain")
+
+# Issue 3: tension to failure and press and shear, small and fast
+add_test(NAME specimen_test_failure_small
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_failure
+    "-DARGS=--set;Specimen/Width elements=10;--set;Specimen/Height rows=24;--set;Fracture/Work to fracture=30e6;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_failure;${CMAKE_SOURCE_DIR}/parameters/specimen_failure.prm"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json"
+    "-DEXPECT_JSON=\"failed\": true;\"failure_strain\": 0\\.;\"ultimate_stress_Pa\": [1-9];\"plastic_work_at_fracture_J_per_m3\": 3[0-9]+;\"pieces\": 2"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME specimen_test_press_shear_small
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_press_shear
+    "-DARGS=--set;Press and shear/Width elements=8;--set;Press and shear/Block rows=4;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_press_shear;${CMAKE_SOURCE_DIR}/parameters/press_shear.prm"
+    "-DEXPECT_FILES=press_shear.csv;summary.json"
+    "-DEXPECT_JSON=\"welded_fraction\": 0\\.[1-9]|\"welded_fraction\": 1;\"welded_pairs\": [0-9];\"friction_coefficient\": 1"
+    -P ${SCENE}/run_app_check.cmake)
 add_test(NAME dt_above_bound_refused
   COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt
     "-DARGS=--set;DEM/Time step=1e-9;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt;${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm"

@@ -92,9 +92,9 @@ namespace app
     {
       return a == dem::FaceArea::current ? "current" : "reference";
     }
-    const char *load_name(dem::LoadMode m)
+    const char *bool_name(bool b)
     {
-      return m == dem::LoadMode::compression ? "compression" : "tension";
+      return b ? "true" : "false";
     }
   } // namespace
 
@@ -224,6 +224,85 @@ namespace app
     return p;
   }
 
+  // ------------------------------------------------ Contact, welding, fracture
+  void declare_interaction(ParameterHandler &prm)
+  {
+    const dem::InteractionParameters d;
+    {
+      Subsection s(prm, "Contact");
+      prm.declare_entry("Enable", bool_name(d.contacts), Patterns::Bool(),
+                        "true: contact search and unlinked contacts (compression only, "
+                        "Coulomb friction; DESIGN.md 3.7).");
+      prm.declare_entry("Friction coefficient", num(d.friction), Patterns::Double(0, 10),
+                        "Coulomb coefficient mu_contact of unlinked contacts, dimensionless "
+                        "(the paper gives none; 0.3 by default, recorded in every summary).");
+      prm.declare_entry("Skin", num(d.skin), Patterns::Double(0, 10),
+                        "Contact-search skin as a fraction of the element size d (> 0); the "
+                        "cell lists are rebuilt when an element has moved half of it.");
+    }
+    {
+      Subsection s(prm, "Cold welding");
+      prm.declare_entry("Enable", bool_name(d.welding), Patterns::Bool(),
+                        "true: unlinked pairs under pressure weld in proportion to their "
+                        "plastic work (Eqs. 4, 5).");
+      prm.declare_entry("Pressure threshold", num(d.weld_p0), Patterns::Double(0),
+                        "p0_weld in Pa: welding proceeds only while -sigma_ij > p0 (paper: "
+                        "sigma_y = 360 MPa).");
+      prm.declare_entry("Work at threshold", num(d.weld_w0), Patterns::Double(0),
+                        "W0_weld in J/m^3: pair plastic work for complete welding at p0 "
+                        "(> 0; paper: 141 MJ/m^3).");
+      prm.declare_entry("Pressure 1", num(d.weld_p1), Patterns::Double(0),
+                        "p1_weld in Pa (> p0): the second point of the linear W_weld(p) of "
+                        "Eq. 5.");
+      prm.declare_entry("Work at pressure 1", num(d.weld_w1), Patterns::Double(0),
+                        "W1_weld in J/m^3 at p1 (> 0; paper: 141 MJ/m^3, W_weld constant).");
+    }
+    {
+      Subsection s(prm, "Fracture");
+      prm.declare_entry("Enable", bool_name(d.fracture), Patterns::Bool(),
+                        "true: dissipative fracture of linked pairs (Eqs. 6, 7).");
+      prm.declare_entry("Work to fracture", num(d.w_fract), Patterns::Double(0),
+                        "W_fract in J/m^3: a linked pair starts breaking when one side's "
+                        "plastic work since linking reaches it (> 0; paper: 141 MJ/m^3).");
+      prm.declare_entry("Fracture strain", num(d.eps_fract_max), Patterns::Double(0, 10),
+                        "eps_fract,max: opening and sliding strain from the onset to "
+                        "k_link = 0, dimensionless (> 0; paper: 0.05).");
+    }
+  }
+
+  void parse_interaction(ParameterHandler &prm, dem::DEMParameters &dem)
+  {
+    dem::InteractionParameters &p = dem.interaction;
+    {
+      Subsection s(prm, "Contact");
+      p.contacts = prm.get_bool("Enable");
+      p.friction = prm.get_double("Friction coefficient");
+      p.skin = positive(prm, "Contact", "Skin", "");
+    }
+    {
+      Subsection s(prm, "Cold welding");
+      p.welding = prm.get_bool("Enable");
+      p.weld_p0 = prm.get_double("Pressure threshold");
+      p.weld_w0 = positive(prm, "Cold welding", "Work at threshold", "J/m^3");
+      p.weld_p1 = prm.get_double("Pressure 1");
+      p.weld_w1 = positive(prm, "Cold welding", "Work at pressure 1", "J/m^3");
+      if (!(p.weld_p1 > p.weld_p0))
+        fail("Cold welding/Pressure 1 = " + prm.get("Pressure 1") +
+             " Pa is invalid: it must be > Cold welding/Pressure threshold = " +
+             prm.get("Pressure threshold") + " Pa");
+    }
+    {
+      Subsection s(prm, "Fracture");
+      p.fracture = prm.get_bool("Enable");
+      p.w_fract = positive(prm, "Fracture", "Work to fracture", "J/m^3");
+      p.eps_fract_max = positive(prm, "Fracture", "Fracture strain", "");
+    }
+    if ((p.welding || p.fracture) && !p.contacts)
+      fail("Contact/Enable = false but Cold welding/Enable or Fracture/Enable is true: welding "
+           "starts from contacts and broken pairs become contacts; enable contacts or disable "
+           "both");
+  }
+
   // ----------------------------------------------------------------- Specimen
   void declare_specimen(ParameterHandler &prm)
   {
@@ -236,29 +315,93 @@ namespace app
                       "included.");
     prm.declare_entry("Platen rows", num(d.platen_rows), Patterns::Integer(1, 10),
                       "Number of rows held by each platen (first and last rows), count.");
-    prm.declare_entry("Load", load_name(d.mode), Patterns::Selection("tension|compression"),
-                      "Loading mode: tension (platens move apart) or compression (together).");
+    prm.declare_entry("Load", "tension",
+                      Patterns::Selection("tension|compression|tension to failure|press and shear"),
+                      "tension or compression (platens move apart / together); tension to "
+                      "failure (runs until the specimen is in two pieces; writes "
+                      "failure_strain, ultimate_stress_Pa, plastic_work_at_fracture_J_per_m3); "
+                      "press and shear (two unlinked blocks, subsection Press and shear).");
     prm.declare_entry("Final strain", num(d.final_strain), Patterns::Double(0, 1),
-                      "Nominal axial strain at the end of the test, dimensionless (> 0).");
+                      "Nominal axial strain at the end of the test, dimensionless (> 0; "
+                      "tension to failure: the largest strain it may run to).");
     prm.declare_entry("Strain rate", num(d.strain_rate), Patterns::Double(0),
                       "Nominal axial strain rate after the ramp in 1/s (> 0).");
     prm.declare_entry("Ramp time", num(d.ramp_time), Patterns::Double(0),
                       "Duration in s of the smooth start of the platen velocity (>= 0).");
     prm.declare_entry("Output points", num(d.output_points), Patterns::Integer(10, 1000000),
                       "Number of rows written to stress_strain.csv, count.");
+    prm.declare_entry("Grip rows", "2", Patterns::Integer(0, 100),
+                      "Tension to failure: rows next to each platen whose pairs never break "
+                      "(grips), count.");
+    prm.declare_entry("Notch depth", "1", Patterns::Integer(0, 1000),
+                      "Tension to failure: elements removed from each free face at "
+                      "mid-height (places the crack), count.");
   }
 
-  dem::SpecimenParameters parse_specimen(ParameterHandler &prm)
+  dem::SpecimenParameters parse_specimen(ParameterHandler &prm, SpecimenTest &test)
   {
     dem::SpecimenParameters p;
     Subsection s(prm, "Specimen");
     p.width_elements = get_unsigned(prm, "Width elements");
     p.height_rows = get_unsigned(prm, "Height rows");
     p.platen_rows = get_unsigned(prm, "Platen rows");
-    p.mode = prm.get("Load") == "compression" ? dem::LoadMode::compression : dem::LoadMode::tension;
+    const std::string load = prm.get("Load");
+    test = load == "compression"          ? SpecimenTest::compression
+           : load == "tension to failure" ? SpecimenTest::tension_to_failure
+           : load == "press and shear"    ? SpecimenTest::press_and_shear
+                                          : SpecimenTest::tension;
+    p.mode = test == SpecimenTest::compression ? dem::LoadMode::compression : dem::LoadMode::tension;
+    p.to_failure = test == SpecimenTest::tension_to_failure;
     p.final_strain = positive(prm, "Specimen", "Final strain", "");
     p.strain_rate = positive(prm, "Specimen", "Strain rate", "1/s");
     p.ramp_time = prm.get_double("Ramp time");
+    p.output_points = get_unsigned(prm, "Output points");
+    if (p.to_failure)
+    {
+      p.grip_rows = static_cast<unsigned int>(prm.get_integer("Grip rows"));
+      p.notch_depth = static_cast<unsigned int>(prm.get_integer("Notch depth"));
+    }
+    return p;
+  }
+
+  // ---------------------------------------------------------- Press and shear
+  void declare_press_shear(ParameterHandler &prm)
+  {
+    const dem::PressShearParameters d;
+    Subsection s(prm, "Press and shear");
+    prm.declare_entry("Width elements", num(d.width_elements), Patterns::Integer(4, 100000),
+                      "Elements per row of both blocks (X, periodic), count.");
+    prm.declare_entry("Block rows", num(d.block_rows), Patterns::Integer(3, 100000),
+                      "Rows of each block, count.");
+    prm.declare_entry("Pressure", num(d.pressure), Patterns::Double(0),
+                      "Nominal normal pressure on the interface in Pa (> 0); the contact "
+                      "stress of the vertically stacked interface is sqrt(3) times it.");
+    prm.declare_entry("Press time", num(d.press_time), Patterns::Double(0),
+                      "Ramp of the pressure in s (>= 0).");
+    prm.declare_entry("Hold time", num(d.hold_time), Patterns::Double(0),
+                      "Time in s the pressure is held before the slide (>= 0).");
+    prm.declare_entry("Shear speed", num(d.shear_speed), Patterns::Double(0),
+                      "Speed of the base along X in m/s (> 0).");
+    prm.declare_entry("Speed ramp", num(d.speed_ramp), Patterns::Double(0),
+                      "Ramp of the base speed in s (>= 0).");
+    prm.declare_entry("Shear distance", num(d.shear_distance), Patterns::Double(0),
+                      "Slide of the base in element sizes d (> 0).");
+    prm.declare_entry("Output points", num(d.output_points), Patterns::Integer(10, 1000000),
+                      "Rows of press_shear.csv, count.");
+  }
+
+  dem::PressShearParameters parse_press_shear(ParameterHandler &prm)
+  {
+    dem::PressShearParameters p;
+    Subsection s(prm, "Press and shear");
+    p.width_elements = get_unsigned(prm, "Width elements");
+    p.block_rows = get_unsigned(prm, "Block rows");
+    p.pressure = positive(prm, "Press and shear", "Pressure", "Pa");
+    p.press_time = prm.get_double("Press time");
+    p.hold_time = prm.get_double("Hold time");
+    p.shear_speed = positive(prm, "Press and shear", "Shear speed", "m/s");
+    p.speed_ramp = prm.get_double("Speed ramp");
+    p.shear_distance = positive(prm, "Press and shear", "Shear distance", "");
     p.output_points = get_unsigned(prm, "Output points");
     return p;
   }

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "dem/parameters.h"
+#include "dem/press_shear.h"
 #include "dem/specimen.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -42,10 +43,31 @@ namespace app
   void declare_dem(dealii::ParameterHandler &prm);
   dem::DEMParameters parse_dem(dealii::ParameterHandler &prm);
 
+  /// subsections Contact (Enable, Friction coefficient, Skin), Cold welding (Enable,
+  /// Pressure threshold p0, Work at p0, Pressure p1, Work at p1) and Fracture
+  /// (Enable, Work to fracture, Fracture strain): dem::InteractionParameters, put into
+  /// the DEM parameters by parse_interaction.
+  void declare_interaction(dealii::ParameterHandler &prm);
+  void parse_interaction(dealii::ParameterHandler &prm, dem::DEMParameters &dem);
+
+  /// The load of specimen_test (subsection Specimen, entry Load).
+  enum class SpecimenTest
+  {
+    tension,
+    compression,
+    tension_to_failure,
+    press_and_shear
+  };
+
   /// subsection Specimen: Width elements, Height rows, Platen rows, Load,
-  /// Final strain, Strain rate, Ramp time, Output points.
+  /// Final strain, Strain rate, Ramp time, Output points, Grip rows, Notch depth.
   void declare_specimen(dealii::ParameterHandler &prm);
-  dem::SpecimenParameters parse_specimen(dealii::ParameterHandler &prm);
+  dem::SpecimenParameters parse_specimen(dealii::ParameterHandler &prm, SpecimenTest &test);
+
+  /// subsection Press and shear: Width elements, Block rows, Pressure, Press time,
+  /// Hold time, Shear speed, Speed ramp, Shear distance, Output points.
+  void declare_press_shear(dealii::ParameterHandler &prm);
+  dem::PressShearParameters parse_press_shear(dealii::ParameterHandler &prm);
 
   /// subsection Output: Directory, Picture.
   void declare_output(dealii::ParameterHandler &prm);
