@@ -406,6 +406,31 @@ namespace dem
   // welded pairs join it (linked, reference vector = the current one, work counters
   // from zero). The elements' volume measures restart; the elastic energy this
   // re-measures is booked to fracture or welding.
+  // Elastic energy of the given elements and of all pairs incident to them (each
+  // pair once): what a change of these elements' lattice can re-measure.
+  double System::local_energy(const std::vector<std::size_t> &elements)
+  {
+    pair_mark_.resize(p.size(), 0);
+    double u = 0.0;
+    for (std::size_t el : elements)
+    {
+      u += e.volume0[el] * volumetric_energy_density(el, e.p_side[el], e.szz[el]);
+      for (std::size_t q = elem_pair_start_[el]; q < elem_pair_start_[el + 1]; ++q)
+      {
+        const std::size_t k = elem_pairs_[q];
+        if (pair_mark_[k])
+          continue;
+        pair_mark_[k] = 1;
+        u += pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
+                         e.p_side[p.j[k]], p.tau_f[k]);
+      }
+    }
+    for (std::size_t el : elements)
+      for (std::size_t q = elem_pair_start_[el]; q < elem_pair_start_[el + 1]; ++q)
+        pair_mark_[elem_pairs_[q]] = 0;
+    return u;
+  }
+
   void System::apply_bond_events()
   {
     auto restart = [this](std::size_t el)
@@ -413,32 +438,46 @@ namespace dem
       reset_side_weights(el, false); // inside the measured difference below
       e.volume_measure[el] = static_cast<std::uint8_t>(VolumeMeasure::pairs);
     };
-    double u0 = elastic_energy();
+    // the energy these changes re-measure is local: the two elements of each pair
+    // and the pairs around them (the full elastic_energy() twice per event step
+    // cost 2x the step in a sheared interface)
+    auto collect = [this](const std::vector<std::size_t> &events)
+    {
+      affected_.clear();
+      for (std::size_t k : events)
+        affected_.push_back(static_cast<std::size_t>(p.i[k])),
+            affected_.push_back(static_cast<std::size_t>(p.j[k]));
+      std::sort(affected_.begin(), affected_.end());
+      affected_.erase(std::unique(affected_.begin(), affected_.end()), affected_.end());
+    };
     if (!onset_events_.empty())
     {
+      collect(onset_events_);
+      const double u0 = local_energy(affected_);
       for (std::size_t k : onset_events_)
       {
         // Eq. 6: breaking begins; the pair leaves the lattice with its side values
         // and from the next step transmits k_link of its tension and bonded shear
+        lattice_add(k, -1);
+        ++n_contact_pairs_;
         p.stage[k] = stage_of(PairStage::breaking);
         p.k_link[k] = 1.0;
         p.tau_f[k] = 0.5 * (p.t_ij[k] + p.t_ji[k]);
         p.eps_fract[k] = 0.0;
         p.w_onset[k] = std::max(p.w_ij[k], p.w_ji[k]);
         p.r_onset[k] = p.r[k];
-        restart(p.i[k]);
-        restart(p.j[k]);
         ++bonds.breaks_started;
         record(BondEvent::break_started, k, p.w_onset[k], 0.0);
       }
+      for (std::size_t el : affected_)
+        restart(el);
       onset_events_.clear();
-      update_topology();
-      const double u1 = elastic_energy();
-      energy.fracture += u0 - u1;
-      u0 = u1;
+      energy.fracture += u0 - local_energy(affected_);
     }
     if (!link_events_.empty())
     {
+      collect(link_events_);
+      const double u0 = local_energy(affected_);
       for (std::size_t k : link_events_)
       {
         p.stage[k] = stage_of(PairStage::linked);
@@ -446,14 +485,15 @@ namespace dem
         p.w_ij[k] = p.w_ji[k] = 0.0; // Eq. 6 counts from the moment of linking
         p.xref[k] = p.r[k] * p.nx[k];
         p.yref[k] = p.r[k] * p.ny[k];
-        restart(p.i[k]);
-        restart(p.j[k]);
+        lattice_add(k, 1);
+        --n_contact_pairs_;
         ++bonds.welds_completed;
         record(BondEvent::weld_completed, k, 0.0, 0.0);
       }
+      for (std::size_t el : affected_)
+        restart(el);
       link_events_.clear();
-      update_topology();
-      energy.welding += u0 - elastic_energy();
+      energy.welding += u0 - local_energy(affected_);
     }
   }
 

@@ -12,7 +12,7 @@
 namespace dem
 {
   TwoBlocks make_two_blocks(System &s, std::size_t nx, std::size_t nb, std::size_t nt,
-                            double pressure, double press_time)
+                            double pressure, double press_time, bool link_across)
   {
     const HexGeometry g(s.prm.element_size, s.material.density);
     const double d = g.d, dy = d * std::sqrt(3.0) / 2.0;
@@ -22,7 +22,7 @@ namespace dem
     const double shift = (nb - 1) % 2 ? 0.5 * d : 0.0;
     const double ytop = y0 + static_cast<double>(nb - 1) * dy + d;
     add_hex_block(s.e, nx, nt, x0 + shift, ytop, g, Origin::upper);
-    link_neighbours(s.e, s.p, s.box, g, true);
+    link_neighbours(s.e, s.p, s.box, g, !link_across);
     TwoBlocks t;
     t.lx = s.box.lx;
     t.area = t.lx * d;

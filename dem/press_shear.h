@@ -20,6 +20,7 @@ namespace dem
   /// The bottom row of the bottom block is a kinematic group ("base": fixed; set vx
   /// and a ramp or schedule to slide), the top row of the top block a platen under
   /// the total force -pressure * lx * d, ramped over press_time. Calls setup().
+  /// link_across: link the interface too (one body; the reference of the benchmark).
   struct TwoBlocks
   {
     std::size_t base = 0, platen = 0;
@@ -27,7 +28,7 @@ namespace dem
     double lx = 0.0, area = 0.0;                    // nominal interface area lx * d
   };
   TwoBlocks make_two_blocks(System &s, std::size_t nx, std::size_t nb, std::size_t nt,
-                            double pressure, double press_time);
+                            double pressure, double press_time, bool link_across = false);
 
   struct PressShearParameters
   {

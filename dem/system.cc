@@ -250,14 +250,28 @@ namespace dem
         ++n_contact_pairs_;
         continue;
       }
-      fab_f_[a] += wa, fab_f_[b] += wb;
-      ++nlinked_[a], ++nlinked_[b];
-      const double X = p.xref[k], Y = p.yref[k];
-      const double rxx = X * X, rxy = X * Y, ryy = Y * Y, il2 = 1.0 / (rxx + ryy);
-      rxx_[a] += rxx, rxy_[a] += rxy, ryy_[a] += ryy;
-      rxx_[b] += rxx, rxy_[b] += rxy, ryy_[b] += ryy;
-      gxx_[a] += wa * rxx * il2, gxy_[a] += wa * rxy * il2, gyy_[a] += wa * ryy * il2;
-      gxx_[b] += wb * rxx * il2, gxy_[b] += wb * rxy * il2, gyy_[b] += wb * ryy * il2;
+      lattice_add(k, 1);
+    }
+  }
+
+  // A linked pair's share of its elements' lattice sums (sign +1: add, -1: remove);
+  // an element left without linked pairs gets exact zeros.
+  void System::lattice_add(std::size_t k, int sign)
+  {
+    const int a = p.i[k], b = p.j[k];
+    const double sg = sign, wa = pw_a_[k], wb = pw_b_[k];
+    fab_f_[a] += sg * wa, fab_f_[b] += sg * wb;
+    nlinked_[a] += sign, nlinked_[b] += sign;
+    const double X = p.xref[k], Y = p.yref[k];
+    const double rxx = X * X, rxy = X * Y, ryy = Y * Y, il2 = 1.0 / (rxx + ryy);
+    for (const int el : {a, b})
+    {
+      const double w = el == a ? wa : wb;
+      rxx_[el] += sg * rxx, rxy_[el] += sg * rxy, ryy_[el] += sg * ryy;
+      gxx_[el] += sg * w * rxx * il2, gxy_[el] += sg * w * rxy * il2,
+          gyy_[el] += sg * w * ryy * il2;
+      if (nlinked_[el] == 0)
+        fab_f_[el] = rxx_[el] = rxy_[el] = ryy_[el] = gxx_[el] = gxy_[el] = gyy_[el] = 0.0;
     }
   }
 

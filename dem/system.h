@@ -160,6 +160,8 @@ namespace dem
     double side_equivalent_stress(std::size_t k, int side) const;
 
   private:
+    void lattice_add(std::size_t k, int sign);
+    double local_energy(const std::vector<std::size_t> &elements);
     void kinematics_pass();
     void volume_closure_pass();
     bool metric_ln_j(std::size_t k, double &lnj);
@@ -218,5 +220,7 @@ namespace dem
     std::vector<std::size_t> link_events_, onset_events_;
     std::vector<std::uint64_t> keys_;           // scratch of sync_contacts
     std::vector<std::size_t> key_index_;
+    std::vector<std::size_t> affected_; // elements touched by the bond events of a step
+    std::vector<char> pair_mark_;
   };
 } // namespace dem

@@ -2,3 +2,6 @@
 add_executable(bench_dem_lattice bench_dem_lattice.cc)
 target_link_libraries(bench_dem_lattice PRIVATE dem)
 target_include_directories(bench_dem_lattice PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+add_executable(bench_dem_interface bench_dem_interface.cc)
+target_link_libraries(bench_dem_interface PRIVATE dem)
+target_include_directories(bench_dem_interface PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
