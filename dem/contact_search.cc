@@ -24,15 +24,19 @@ namespace dem
     if (!need)
     {
       const double lim2 = 0.25 * skin_ * skin_;
+      double m2 = 0.0;
       for (std::size_t k = 0; k < n && !need; ++k)
       {
         double dx = e.x[k] - x0_[k], dy = e.y[k] - y0_[k];
         box.minimum_image(dx, dy);
-        need = dx * dx + dy * dy > lim2;
+        m2 = std::max(m2, dx * dx + dy * dy);
+        need = m2 > lim2;
       }
+      max_disp_ = std::sqrt(m2);
     }
     if (!need)
       return false;
+    max_disp_ = 0.0;
     rebuild(e, box);
 #ifndef NDEBUG
     if (candidates_ != brute_force(e, box, cut_))

@@ -22,6 +22,10 @@ namespace dem
 
     /// Rebuilds the candidate list if needed (or if force); returns true if it did.
     bool update(const Elements &e, const Box &box, bool force = false);
+    /// Largest displacement of an element since the last rebuild, as found by the
+    /// last update() that did not rebuild (0 after a rebuild).
+    double max_displacement() const { return max_disp_; }
+    double skin() const { return skin_; }
 
     /// Candidate pairs (i < j, local indices), sorted.
     const std::vector<std::pair<int, int>> &candidates() const { return candidates_; }
@@ -37,6 +41,7 @@ namespace dem
 
     double skin_ = 0.0, cut_ = 0.0;
     std::size_t rebuilds_ = 0;
+    double max_disp_ = 0.0;
     Vec x0_, y0_; // positions at the last rebuild
     std::vector<std::pair<int, int>> candidates_;
     std::vector<int> head_, next_; // cell lists (kept to avoid allocation)

@@ -81,7 +81,14 @@ namespace dem
   // values are zero). Pairs keep their order; new ones are appended.
   void System::sync_contacts(bool force)
   {
-    if (!search_.update(e, box, force))
+    // the per-element check (with the minimum image) only when the bound of the
+    // drifts says an element may have moved half the skin (cost of the check: ~3 %
+    // of a linked-lattice step)
+    if (!force && disp_bound_ <= 0.5 * search_.skin())
+      return;
+    const bool rebuilt = search_.update(e, box, force);
+    disp_bound_ = search_.max_displacement();
+    if (!rebuilt)
       return;
     const auto &cand = search_.candidates();
     const std::size_t np = p.size();
@@ -377,29 +384,11 @@ namespace dem
     double area = p.area0[k] * p.weight[k];
     if (prm.face_area == FaceArea::current)
       area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
-    const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
-    double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
-    double tq = tau;
-    if (prm.damping_ratio > 0.0)
-    {
-      const double cd = prm.damping_ratio * pc_[k];
-      const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
-      const double vn = rvx * nx + rvy * ny;
-      // a contact damps its normal motion only: tangential damping would act on the
-      // slip velocity and add a viscous part to Coulomb's friction (measured: +0.0074
-      // on mu = 0.3 at 0.5 m/s with 10 % of critical)
-      const double vt = stage == stage_of(PairStage::unlinked)
-                            ? 0.0
-                            : -rvx * ny + rvy * nx -
-                                  (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
-      fx += cd * (vn * nx - vt * ny);
-      fy += cd * (vn * ny + vt * nx);
-      tq += cd * vt;
-      energy.damping += cd * (vn * vn + vt * vt) * dt_;
-    }
-    e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
-    e.torque[a] += p.q_ij[k] * tq;
-    e.torque[b] += p.q_ji[k] * tq;
+    // a contact damps its normal motion only: tangential damping would act on the
+    // slip velocity and add a viscous part to Coulomb's friction (measured: +0.0074
+    // on mu = 0.3 at 0.5 m/s with 10 % of critical)
+    apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area,
+                     stage != stage_of(PairStage::unlinked));
   }
 
   // Changes of the lattice: pairs that begin breaking leave it (Eq. 6), fully

@@ -1,5 +1,6 @@
 #include "press_shear.h"
 
+#include "json.h"
 #include "packing.h"
 
 #include <algorithm>
@@ -164,42 +165,26 @@ namespace dem
   std::string press_shear_summary_json(const PressShearSummary &s, const Material &mat,
                                        const DEMParameters &dem, const PressShearParameters &sp)
   {
-    std::ostringstream os;
-    os << std::setprecision(10);
-    auto kv = [&](const char *k, double v, bool last = false)
-    {
-      os << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
-    };
-    const InteractionParameters &ip = dem.interaction;
-    os << "{\n  \"test\": \"press and shear\",\n";
-    os << "  \"plane_state\": \""
-       << (dem.plane_state == PlaneState::plane_strain ? "plane strain" : "plane stress")
-       << "\",\n";
-    os << "  \"shear_stress_Pa\": \"over time in press_shear.csv (column shear_stress_Pa)\",\n";
-    kv("welded_fraction", s.welded_fraction);
-    kv("welded_pairs", static_cast<double>(s.welded_pairs));
-    kv("welding_pairs", static_cast<double>(s.welding_pairs));
-    kv("interface_sites", static_cast<double>(s.interface_sites));
-    kv("mean_shear_stress_Pa", s.mean_shear_stress);
-    kv("mean_normal_stress_Pa", s.mean_normal_stress);
-    kv("friction_ratio", s.mean_normal_stress != 0 ? s.mean_shear_stress / s.mean_normal_stress : 0);
-    kv("pressure_Pa", sp.pressure);
-    kv("shear_speed_m_per_s", sp.shear_speed);
-    kv("shear_distance_d", sp.shear_distance);
-    kv("friction_coefficient", ip.friction);
-    kv("weld_p0_Pa", ip.weld_p0);
-    kv("weld_w0_J_per_m3", ip.weld_w0);
-    kv("weld_p1_Pa", ip.weld_p1);
-    kv("weld_w1_J_per_m3", ip.weld_w1);
-    kv("w_fract_J_per_m3", ip.w_fract);
-    kv("eps_fract_max", ip.eps_fract_max);
-    kv("yield_stress_Pa", mat.yield_stress);
-    kv("energy_balance_error", s.energy_balance_error);
-    kv("elements", static_cast<double>(s.elements));
-    kv("steps", static_cast<double>(s.steps));
-    kv("wall_s", s.wall_s);
-    kv("element_steps_per_s", s.element_steps_per_s, true);
-    os << "}\n";
-    return os.str();
+    JsonObject j;
+    j.text("test", "press and shear")
+        .text("plane_state",
+              dem.plane_state == PlaneState::plane_strain ? "plane strain" : "plane stress")
+        .text("shear_stress_Pa", "over time in press_shear.csv (column shear_stress_Pa)")
+        .num("welded_fraction", s.welded_fraction)
+        .num("welded_pairs", static_cast<double>(s.welded_pairs))
+        .num("welding_pairs", static_cast<double>(s.welding_pairs))
+        .num("interface_sites", static_cast<double>(s.interface_sites))
+        .num("mean_shear_stress_Pa", s.mean_shear_stress)
+        .num("mean_normal_stress_Pa", s.mean_normal_stress)
+        .num("friction_ratio",
+             s.mean_normal_stress != 0 ? s.mean_shear_stress / s.mean_normal_stress : 0)
+        .num("pressure_Pa", sp.pressure)
+        .num("shear_speed_m_per_s", sp.shear_speed)
+        .num("shear_distance_d", sp.shear_distance)
+        .interaction(dem.interaction)
+        .num("yield_stress_Pa", mat.yield_stress)
+        .num("energy_balance_error", s.energy_balance_error)
+        .run(s.elements, s.steps, s.wall_s, s.element_steps_per_s);
+    return j.str();
   }
 } // namespace dem

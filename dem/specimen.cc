@@ -1,6 +1,7 @@
 #include "specimen.h"
 
 #include "fragments.h"
+#include "json.h"
 
 #include <algorithm>
 #include <chrono>
@@ -364,64 +365,47 @@ namespace dem
   std::string specimen_summary_json(const SpecimenSummary &s, const Material &mat,
                                     const DEMParameters &dem, const SpecimenParameters &sp)
   {
-    std::ostringstream os;
-    os << std::setprecision(10);
     const bool pe = dem.plane_state == PlaneState::plane_strain;
-    os << "{\n";
-    auto kv = [&](const char *k, double v, bool last = false)
-    {
-      os << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
-    };
-    os << "  \"plane_state\": \"" << (pe ? "plane strain" : "plane stress") << "\",\n";
-    os << "  \"load\": \""
-       << (sp.mode == LoadMode::compression ? "compression"
-                                             : (sp.to_failure ? "tension to failure" : "tension"))
-       << "\",\n";
-    os << "  \"face_area\": \"" << (dem.face_area == FaceArea::current ? "current" : "reference")
-       << "\",\n";
-    os << "  \"measured_on\": \"interior elements (middle half in X and Y)\",\n";
-    kv("youngs_modulus_Pa", s.youngs_modulus);
+    JsonObject j;
+    j.text("plane_state", pe ? "plane strain" : "plane stress")
+        .text("load", sp.mode == LoadMode::compression
+                          ? "compression"
+                          : (sp.to_failure ? "tension to failure" : "tension"))
+        .text("face_area", dem.face_area == FaceArea::current ? "current" : "reference")
+        .text("measured_on", "interior elements (middle half in X and Y)")
+        .num("youngs_modulus_Pa", s.youngs_modulus);
     if (pe)
-    {
-      kv("plane_strain_modulus_Pa", s.plane_strain_modulus);
-      kv("in_plane_poisson_ratio", s.in_plane_poisson_ratio);
-    }
-    kv("poisson_ratio", s.poisson_ratio);
-    kv("yield_stress_Pa", s.yield_stress);
-    kv("hardening_modulus_Pa", s.hardening_modulus);
-    kv("equivalent_hardening_modulus_Pa", s.equivalent_hardening_modulus);
-    kv("true_section_hardening_modulus_Pa", s.true_section_hardening_modulus);
-    kv("plastic_lateral_ratio", s.plastic_lateral_ratio);
-    kv("energy_balance_error", s.energy_balance_error);
-    kv("input_youngs_modulus_Pa", mat.youngs_modulus);
-    kv("input_poisson_ratio", mat.poisson_ratio);
-    kv("input_yield_stress_Pa", mat.yield_stress);
-    kv("input_hardening_modulus_Pa", mat.hardening_modulus);
+      j.num("plane_strain_modulus_Pa", s.plane_strain_modulus)
+          .num("in_plane_poisson_ratio", s.in_plane_poisson_ratio);
+    j.num("poisson_ratio", s.poisson_ratio)
+        .num("yield_stress_Pa", s.yield_stress)
+        .num("hardening_modulus_Pa", s.hardening_modulus)
+        .num("equivalent_hardening_modulus_Pa", s.equivalent_hardening_modulus)
+        .num("true_section_hardening_modulus_Pa", s.true_section_hardening_modulus)
+        .num("plastic_lateral_ratio", s.plastic_lateral_ratio)
+        .num("energy_balance_error", s.energy_balance_error)
+        .num("input_youngs_modulus_Pa", mat.youngs_modulus)
+        .num("input_poisson_ratio", mat.poisson_ratio)
+        .num("input_yield_stress_Pa", mat.yield_stress)
+        .num("input_hardening_modulus_Pa", mat.hardening_modulus);
     if (sp.to_failure)
-    {
-      os << "  \"failed\": " << (s.failed ? "true" : "false") << ",\n";
-      kv("failure_strain", s.failure_strain);
-      kv("ultimate_stress_Pa", s.ultimate_stress);
-      kv("strain_at_ultimate", s.strain_at_ultimate);
-      kv("plastic_work_at_fracture_J_per_m3", s.plastic_work_at_fracture);
-      kv("breaks_started", static_cast<double>(s.breaks_started));
-      kv("breaks_completed", static_cast<double>(s.breaks_completed));
-      kv("pieces", s.pieces);
-      os << "  \"platens_separated\": " << (s.platens_separated ? "true" : "false") << ",\n";
-      kv("fracture_energy_J", s.fracture_energy);
-    }
-    const InteractionParameters &ip = dem.interaction;
-    kv("friction_coefficient", ip.friction);
-    kv("w_fract_J_per_m3", ip.w_fract);
-    kv("eps_fract_max", ip.eps_fract_max);
-    kv("time_step_s", s.time_step);
-    kv("stability_bound_s", s.stability_bound);
-    kv("elements", static_cast<double>(s.elements));
-    kv("pairs", static_cast<double>(s.pairs));
-    kv("steps", static_cast<double>(s.steps));
-    kv("wall_s", s.wall_s);
-    kv("element_steps_per_s", s.element_steps_per_s, true);
-    os << "}\n";
-    return os.str();
+      j.flag("failed", s.failed)
+          .num("failure_strain", s.failure_strain)
+          .num("ultimate_stress_Pa", s.ultimate_stress)
+          .num("strain_at_ultimate", s.strain_at_ultimate)
+          .num("plastic_work_at_fracture_J_per_m3", s.plastic_work_at_fracture)
+          .num("breaks_started", static_cast<double>(s.breaks_started))
+          .num("breaks_completed", static_cast<double>(s.breaks_completed))
+          .num("pieces", s.pieces)
+          .flag("platens_separated", s.platens_separated)
+          .num("fracture_energy_J", s.fracture_energy)
+          .num("grip_rows", sp.grip_rows)
+          .num("notch_depth", sp.notch_depth);
+    j.interaction(dem.interaction)
+        .num("time_step_s", s.time_step)
+        .num("stability_bound_s", s.stability_bound)
+        .num("pairs", static_cast<double>(s.pairs))
+        .run(s.elements, s.steps, s.wall_s, s.element_steps_per_s);
+    return j.str();
   }
 } // namespace dem

@@ -19,26 +19,38 @@ namespace dem
     no_fracture.resize(n, 0);
   }
 
+  namespace
+  {
+    // Moves item k to slot m (m <= k) for every kept k, in order; returns the count.
+    template <typename Move>
+    std::size_t compact_kept(const std::vector<char> &keep, Move move)
+    {
+      std::size_t m = 0;
+      for (std::size_t k = 0; k < keep.size(); ++k)
+        if (keep[k])
+        {
+          if (m != k)
+            move(m, k);
+          ++m;
+        }
+      return m;
+    }
+  } // namespace
+
   void Elements::compact(const std::vector<char> &keep)
   {
-    std::size_t m = 0;
-    const std::size_t n = size();
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      if (!keep[k])
-        continue;
-      if (m != k)
-      {
-        gid[m] = gid[k], origin[m] = origin[k], group[m] = group[k];
-        volume_measure[m] = volume_measure[k], no_fracture[m] = no_fracture[k];
-        for (Vec *v : {&x,      &y,       &vx,       &vy,      &theta,   &omega,       &dx,
-                       &dy,     &dtheta,  &fx,       &fy,      &torque,  &radius,      &volume0,
-                       &mass,   &inv_mass, &inertia, &inv_inertia, &weight, &sxx, &syy, &sxy,
-                       &szz,    &eps_p,   &w_plastic, &ln_j,   &eps_zz_p, &p_side})
-          (*v)[m] = (*v)[k];
-      }
-      ++m;
-    }
+    const std::size_t m = compact_kept(
+        keep,
+        [this](std::size_t to, std::size_t from)
+        {
+          gid[to] = gid[from], origin[to] = origin[from], group[to] = group[from];
+          volume_measure[to] = volume_measure[from], no_fracture[to] = no_fracture[from];
+          for (Vec *v : {&x,    &y,        &vx,      &vy,          &theta,  &omega,  &dx,
+                         &dy,   &dtheta,   &fx,      &fy,          &torque, &radius, &volume0,
+                         &mass, &inv_mass, &inertia, &inv_inertia, &weight, &sxx,    &syy,
+                         &sxy,  &szz,      &eps_p,   &w_plastic,   &ln_j,   &eps_zz_p, &p_side})
+            (*v)[to] = (*v)[from];
+        });
     resize(m);
     n_local = m;
   }
@@ -92,21 +104,15 @@ namespace dem
 
   void Pairs::compact(const std::vector<char> &keep)
   {
-    std::size_t m = 0;
-    const std::size_t n = size();
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      if (!keep[k])
-        continue;
-      if (m != k)
-      {
-        i[m] = i[k], j[m] = j[k], stage[m] = stage[k], weight[m] = weight[k];
-        for (Vec *v : {&k_link, &area0, &q_ij, &q_ji, &s_ij, &s_ji, &t_ij, &t_ji, &w_ij, &w_ji,
-                       &eps_fract, &tau_f, &w_onset, &r_onset, &xref, &yref, &nx, &ny, &r})
-          (*v)[m] = (*v)[k];
-      }
-      ++m;
-    }
+    const std::size_t m = compact_kept(
+        keep,
+        [this](std::size_t to, std::size_t from)
+        {
+          i[to] = i[from], j[to] = j[from], stage[to] = stage[from], weight[to] = weight[from];
+          for (Vec *v : {&k_link, &area0, &q_ij, &q_ji, &s_ij, &s_ji, &t_ij, &t_ji, &w_ij, &w_ji,
+                         &eps_fract, &tau_f, &w_onset, &r_onset, &xref, &yref, &nx, &ny, &r})
+            (*v)[to] = (*v)[from];
+        });
     resize(m);
   }
 } // namespace dem

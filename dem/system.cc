@@ -751,6 +751,34 @@ namespace dem
     return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
   }
 
+  // Force sigma n + tau t (areas included) on j and its opposite on i, torques with
+  // the arms, and pair damping (tangential only if asked: contacts damp their normal
+  // motion only, interaction.cc).
+  void System::apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping)
+  {
+    const int a = p.i[k], b = p.j[k];
+    const double nx = p.nx[k], ny = p.ny[k];
+    double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
+    double tq = tau;
+    if (prm.damping_ratio > 0.0)
+    {
+      const double cd = prm.damping_ratio * pc_[k];
+      const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
+      const double vn = rvx * nx + rvy * ny;
+      const double vt =
+          tangential_damping
+              ? -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b])
+              : 0.0;
+      fx += cd * (vn * nx - vt * ny);
+      fy += cd * (vn * ny + vt * nx);
+      tq += cd * vt;
+      energy.damping += cd * (vn * vn + vt * vt) * dt_;
+    }
+    e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
+    e.torque[a] += p.q_ij[k] * tq;
+    e.torque[b] += p.q_ji[k] * tq;
+  }
+
   double System::side_equivalent_stress(std::size_t k, int side) const
   {
     const int el = side == 0 ? p.i[k] : p.j[k];
@@ -762,9 +790,7 @@ namespace dem
 
   void System::correction_force_pass()
   {
-    const bool damped = prm.damping_ratio > 0.0;
     const bool current_area = prm.face_area == FaceArea::current;
-    const double dt = dt_;
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
     const bool backward_euler = prm.plane_state == PlaneState::plane_strain;
@@ -821,23 +847,7 @@ namespace dem
         // stress J includes the thickness change (plastic + elastic eps_zz)
         area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
       }
-      const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
-      double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
-      double tq = tau;
-      if (damped)
-      {
-        const double cd = prm.damping_ratio * pc_[k];
-        const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
-        const double vn = rvx * nx + rvy * ny;
-        const double vt = -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b]);
-        fx += cd * (vn * nx - vt * ny);
-        fy += cd * (vn * ny + vt * nx);
-        tq += cd * vt;
-        energy.damping += cd * (vn * vn + vt * vt) * dt;
-      }
-      e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
-      e.torque[a] += p.q_ij[k] * tq;
-      e.torque[b] += p.q_ji[k] * tq;
+      apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
     }
   }
 
@@ -916,8 +926,10 @@ namespace dem
   void System::drift()
   {
     const double h = dt_;
+    double v2 = 0.0;
     for (std::size_t k = 0; k < e.n_local; ++k)
     {
+      v2 = std::max(v2, e.vx[k] * e.vx[k] + e.vy[k] * e.vy[k]);
       e.dx[k] = h * e.vx[k];
       e.dy[k] = h * e.vy[k];
       e.dtheta[k] = h * e.omega[k];
@@ -926,6 +938,9 @@ namespace dem
       e.theta[k] += e.dtheta[k];
       box.wrap(e.x[k], e.y[k]);
     }
+    // an upper bound of every element's displacement since the contact search last
+    // looked: the search checks the elements only when it may exceed half the skin
+    disp_bound_ += h * std::sqrt(v2);
   }
 
   void System::step()

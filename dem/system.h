@@ -137,6 +137,13 @@ namespace dem
 
     /// One velocity-Verlet step.
     void step();
+    /// Rebuilds the contact list now: call it after moving elements other than by
+    /// step() (step() bounds the displacements by the drifts it makes).
+    void refresh_contacts()
+    {
+      if (prm.interaction.contacts)
+        sync_contacts(true);
+    }
     /// Recomputes forces and stresses for the current positions without moving
     /// (uses the displacement increments stored in e.dx, e.dy, e.dtheta).
     void compute_forces();
@@ -169,6 +176,7 @@ namespace dem
     void split_pass();
     void return_pass();
     void correction_force_pass();
+    void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
@@ -215,6 +223,7 @@ namespace dem
     // contacts
     ContactSearch search_;
     std::size_t n_contact_pairs_ = 0;           // pairs not in the lattice
+    double disp_bound_ = 0.0; // bound of the displacements since the search looked
     Vec cgxx_, cgxy_, cgyy_;                    // contact fabric of the step
     std::vector<char> active_;                  // contact pair touching this step
     std::vector<std::size_t> link_events_, onset_events_;
