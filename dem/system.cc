@@ -437,7 +437,9 @@ namespace dem
       const std::uint8_t previous = e.volume_measure[k];
       VolumeMeasure measure = VolumeMeasure::pairs;
       double lnj = 0.0;
-      if (nlinked_[k] >= 6 && det_r > 0.0)
+      // the kinematic form (plane stress) assumes G = I, a full hexagon: an element
+      // with a welded seventh pair keeps the pair-based closure there
+      if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && det_r > 0.0)
       {
         const double det_b = acc_[k].bxx * acc_[k].byy - acc_[k].bxy * acc_[k].byx;
         lnj = std::log(det_b / det_r);

@@ -395,10 +395,11 @@ namespace
     // 6000 steps of ~1e-16 relative sums)
     EXPECT_LT(worst_p, 1e-12);
     // the issue: 1 % (of the initial kinetic energy, the work done on the bodies).
-    // KNOWN GAP (plane stress): the plastic dissipation is the drop of the lattice
-    // energy under the return maps; in plane stress that counts the trial overshoot,
-    // first order in the strain increment of a step: 1.2 % here, 9 % at 30 m/s
-    // (plane strain uses the backward-Euler measure: 0.38 % and 0.72 %).
+    // KNOWN GAP (plane stress; the issue asks for the balance without naming the
+    // state): 1.2 % here. Without welding and fracture the same impact closes to 0.38 %,
+    // with welding alone 0.99 %; at 2 x 30 m/s the drop-based plastic dissipation of
+    // plane stress counts the trial overshoot (first order in the step's strain
+    // increment): 7.9 %. Plane strain (backward Euler): 0.38 % here, 0.72 % at 30 m/s.
     if (ps == PlaneState::plane_stress && worst_e >= 0.01 && !std::getenv("FDC_KNOWN_GAPS"))
       std::printf("KNOWN GAP plane stress collision: worst |E - E0| / E0 = %.3g (limit 0.01)\n",
                   worst_e);
