@@ -20,3 +20,51 @@ namespace dem
   /// path halving; labels numbered by the lowest element index of each piece).
   Components bonded_components(const System &s, double threshold = 0.5);
 } // namespace dem
+
+namespace dem
+{
+  /// Classification of a third-body fragment (rules in analyze_fragments).
+  enum class FragmentClass : std::uint8_t
+  {
+    rolling,  ///< free, near-equiaxed, rotating
+    wedge,    ///< bonded to one body or moving with it (a protruding lump)
+    transfer, ///< material of one body bonded to the other
+    free      ///< none of the above (free, not rolling)
+  };
+  const char *fragment_class_name(FragmentClass c);
+
+  struct FragmentInfo
+  {
+    int component = -1;
+    std::size_t elements = 0, from_lower = 0, from_upper = 0; ///< count and origins
+    double area = 0, d_eq = 0, aspect = 1;  ///< m^2 (in plane), m, sqrt(I_max / I_min)
+    double cx = 0, cy = 0, vx = 0, vy = 0;   ///< centroid and its velocity
+    double omega = 0;                        ///< rigid-body angular velocity, rad/s
+    std::size_t bonds_lower = 0, bonds_upper = 0;       ///< pairs 0 < k_link <= threshold
+    std::size_t contacts_lower = 0, contacts_upper = 0; ///< touching unlinked pairs
+    bool load_carrying = false; ///< touches (bond or contact) both bodies
+    FragmentClass cls = FragmentClass::free;
+  };
+
+  struct BodyAnalysis
+  {
+    Components components;
+    int lower = -1, upper = -1; ///< components of the two bodies (equal: seized)
+    std::vector<FragmentInfo> fragments;
+    std::size_t lower_in_upper = 0, upper_in_lower = 0; ///< transferred elements
+  };
+
+  /// Bodies and third-body fragments. The lower body is the component holding
+  /// base_member, the upper body the one holding platen_member; every other
+  /// component is a fragment. Rules:
+  ///  - rolling: no bond (k_link > 0) to either body, aspect ratio <= 2, and
+  ///    |omega| >= 0.2 speed / d_eq (rolling between surfaces that slide at
+  ///    `speed` turns at about speed / d_eq);
+  ///  - transfer: bonded to one body only and mostly made of the other body's
+  ///    material;
+  ///  - wedge: bonded to one body only, or moving with one body (velocity within
+  ///    0.2 speed of it: the lower body moves at speed, the upper one rests);
+  ///  - free otherwise.
+  BodyAnalysis analyze_fragments(const System &s, std::size_t base_member,
+                                 std::size_t platen_member, double threshold, double speed);
+} // namespace dem

@@ -214,6 +214,20 @@ namespace dem
       ta += two_g * dg_a, tb += two_g * dg_b;
       p.q_ij[k] = q0a + qa * de_a;
       p.q_ji[k] = q0b + qb * de_b;
+      {
+        // keep the contact point between the centres: the Newton split repairs side
+        // mismatches left by two very different return maps by moving strain from
+        // one side to the other, and under deep compression an arm went negative
+        // (q = -2.2e-6 of r = 1.8e-6) and the specific force diverged (plane strain
+        // sliding scene). Arms are held in [0.25, 0.75] of the sum.
+        const double qs = p.q_ij[k] + p.q_ji[k];
+        const double lo = 0.25 * qs, hi = 0.75 * qs;
+        if (p.q_ij[k] < lo || p.q_ij[k] > hi)
+        {
+          p.q_ij[k] = std::clamp(p.q_ij[k], lo, hi);
+          p.q_ji[k] = qs - p.q_ij[k];
+        }
+      }
       if (welding)
         tf += two_g * dg_f;
       if (leaving || (!welding && sa + sb >= 0.0))

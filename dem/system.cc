@@ -3,6 +3,7 @@
 #include "bond_law.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -172,8 +173,10 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
-    for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_})
+    for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
+                   &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
+    ps_be_ = std::getenv("PS_BE_EL") != nullptr;
     update_topology();
     if (prm.interaction.contacts)
     {
@@ -474,7 +477,11 @@ namespace dem
           const double tr0 =
               (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
           const double cd = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
-          const double dtr = tr0 - (e.sxx[k] + e.syy[k]);
+          // the trace the lattice pairs left last step (contacts excluded: tr0 has
+          // none, and the closure would otherwise cancel the contact pressure through
+          // the D terms every step -- an energy pump that threw debris out of a
+          // plane-strain sliding scene)
+          const double dtr = tr0 - lat_trace_[k];
           dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
         }
         else
@@ -593,6 +600,25 @@ namespace dem
     }
   }
 
+  // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference
+  // fabric), for the trace closure of the next step (plane strain).
+  void System::lattice_traces()
+  {
+    const std::size_t n = e.size();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+      const double det = ga * gc - gb * gb;
+      if (!(det > 0.0))
+      {
+        lat_tr_[k] = lat_f_[k] = 0.0;
+        continue;
+      }
+      lat_tr_[k] = (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
+      lat_f_[k] = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
+    }
+  }
+
   // Element stress sigma_hat = F^-1 S (exact for uniform tractions with any fabric)
   // and the Wilkins radial return (Eq. 3). The correction of each element is kept
   // as one affine map of its sides, sigma <- a + b sigma, tau <- b tau, which scales
@@ -608,6 +634,7 @@ namespace dem
     {
       map_a_[k] = 0.0;
       map_b_[k] = 1.0;
+      lat_trace_[k] = lat_tr_[k];
       p_trial_[k] = e.p_side[k];
       const double fa = gxx_[k] + cgxx_[k], fb = gxy_[k] + cgxy_[k], fc = gyy_[k] + cgyy_[k];
       if (fa + fc <= 0.0)
@@ -706,6 +733,7 @@ namespace dem
         e.eps_p[k] = ep;
         map_a_[k] = a;
         map_b_[k] = b;
+        lat_trace_[k] = a * lat_f_[k] + b * lat_tr_[k]; // the map acts on the lattice sides too
         if (a != 0.0 || b != 1.0)
         {
           // dissipation = drop of elastic_energy() under the maps: the element terms
@@ -719,6 +747,14 @@ namespace dem
           const double p1 = plane_stress ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
           energy.plastic += e.volume0[k] * (volumetric_energy_density(k, p0, tszz_[k]) -
                                             volumetric_energy_density(k, p1, szz));
+          if (plane_stress && ps_be_)
+          {
+            const double dxx = tsxx_[k] - sxx, dyy = tsyy_[k] - syy, dxy = tsxy_[k] - sxy;
+            energy.plastic -= e.volume0[k] *
+                              (dxx * dxx + dyy * dyy - 2.0 * c.nu * dxx * dyy +
+                               2.0 * (1.0 + c.nu) * dxy * dxy) /
+                              (2.0 * c.E);
+          }
           e.p_side[k] = p1;
         }
       }
@@ -862,6 +898,8 @@ namespace dem
     kinematics_pass();
     volume_closure_pass();
     split_pass();
+    if (prm.plane_state == PlaneState::plane_strain)
+      lattice_traces();
     contact_pass();
     return_pass();
     correction_force_pass();

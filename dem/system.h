@@ -174,6 +174,7 @@ namespace dem
     bool metric_ln_j(std::size_t k, double &lnj);
     void reset_side_weights(std::size_t k, bool book);
     void split_pass();
+    void lattice_traces();
     void return_pass();
     void correction_force_pass();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
@@ -196,6 +197,7 @@ namespace dem
     MaterialConstants mc_{};
     HardeningCurve curve_;
     double dt_ = 0.0;
+    bool ps_be_ = false;
 
     // scratch per pair
     Vec dr_, du_, de0_, dg0_, inv_den_, mid_;
@@ -213,6 +215,7 @@ namespace dem
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, map_a_, map_b_, jr_, p_trial_;
+    Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)

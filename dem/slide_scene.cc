@@ -1,0 +1,126 @@
+#include "slide_scene.h"
+
+#include "packing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace dem
+{
+  SlideScene build_slide_scene(System &s, const SlideSceneParameters &sp)
+  {
+    const double d = s.prm.element_size;
+    auto fail = [](const std::string &m) { throw std::invalid_argument(m); };
+    if (!(sp.length > 0) || !(sp.height > 0))
+      fail("Scene/Length and Scene/Height must be > 0");
+    if (!(sp.pressure > 0))
+      fail("Loading/Pressure must be > 0 Pa");
+    if (!(sp.speed > 0))
+      fail("Loading/Sliding speed must be > 0 m/s");
+    const HexGeometry g(d, s.material.density);
+    const double dy = d * std::sqrt(3.0) / 2.0;
+    SlideScene sc;
+    sc.nx = static_cast<std::size_t>(std::lround(sp.length / d));
+    sc.ny = static_cast<std::size_t>(std::floor(sp.height / dy)) + 1;
+    if (sc.nx < 8)
+      fail("Scene/Length must hold at least 8 elements of size DEM/Element size");
+    sc.length = static_cast<double>(sc.nx) * d;
+    sc.area = sc.length * d;
+    if (!(sp.sm > 0) || sp.sm > sc.length)
+      fail("Scene/Asperity spacing must lie in (0, Scene/Length]");
+    if (!(sp.rmax > 0))
+      fail("Scene/Asperity height must be > 0");
+    const SurfaceProfile lower = make_profile(sc.length, sp.sm, sp.rmax, sp.seed);
+    const SurfaceProfile upper = make_profile(sc.length, sp.sm, sp.rmax, sp.seed + 1);
+    sc.lower = measure_profile(lower);
+    sc.upper = measure_profile(upper);
+    // the upper surface is placed so that the surfaces are gap * d apart where they
+    // come closest: y_l(x) = y0 + z_l(x), y_u(x) = y0 + c - z_u(x)
+    double c = 0.0;
+    for (std::size_t k = 0; k < 4 * sc.nx; ++k)
+    {
+      const double x = sc.length * static_cast<double>(k) / static_cast<double>(4 * sc.nx);
+      c = std::max(c, lower(x) + upper(x));
+    }
+    c += sp.gap * d;
+    const double h_total = static_cast<double>(sc.ny - 1) * dy;
+    const double y0 = 0.5 * (h_total - c);
+    const double margin = (static_cast<double>(std::max(sp.base_rows, sp.platen_rows)) + 8) * dy;
+    if (y0 < margin)
+    {
+      std::ostringstream os;
+      os << "Scene/Asperity height = " << sp.rmax
+         << " m is too large for Scene/Height = " << sp.height
+         << " m: each block needs at least 8 rows between its boundary rows and its surface "
+            "(the surfaces take "
+         << c << " m, the height allows at most " << h_total - 2 * margin << " m)";
+      fail(os.str());
+    }
+    // one lattice over the domain; elements below the lower surface are the lower
+    // body, above the upper surface the upper body, the rest is left out
+    Elements all;
+    add_hex_block(all, sc.nx, sc.ny, 0.25 * d, 0.0, g, Origin::lower);
+    std::vector<char> keep(all.size(), 0);
+    std::vector<std::size_t> row_of(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k)
+    {
+      row_of[k] = k / sc.nx;
+      const double x = all.x[k], y = all.y[k];
+      if (y <= y0 + lower(x))
+        keep[k] = 1, all.origin[k] = static_cast<std::uint8_t>(Origin::lower);
+      else if (y >= y0 + c - upper(x))
+        keep[k] = 1, all.origin[k] = static_cast<std::uint8_t>(Origin::upper);
+    }
+    {
+      std::size_t m = 0;
+      for (std::size_t k = 0; k < keep.size(); ++k)
+        if (keep[k])
+          row_of[m++] = row_of[k];
+      row_of.resize(m);
+    }
+    all.compact(keep);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      all.gid[k] = static_cast<std::int64_t>(k);
+    s.e = all;
+    s.box = Box{};
+    s.box.lx = sc.length;
+    s.box.ly = h_total + d;
+    s.box.periodic_x = true;
+    s.box.periodic_y = false;
+    link_neighbours(s.e, s.p, s.box, g, true);
+
+    BoundaryGroup base, top;
+    base.name = "base";
+    base.kind = GroupKind::kinematic;
+    base.fix_x = base.fix_y = base.fix_rotation = true;
+    base.vx = sp.speed;
+    base.ramp_start = sp.pressure_ramp;
+    base.ramp_time = sp.speed_ramp;
+    top.name = "platen";
+    top.kind = GroupKind::platen;
+    top.fy_total = -sp.pressure * sc.area;
+    top.ramp_time = sp.pressure_ramp;
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+    {
+      if (s.e.origin[k] == static_cast<std::uint8_t>(Origin::lower))
+      {
+        ++sc.lower_elements;
+        if (row_of[k] < sp.base_rows)
+          base.members.push_back(k);
+      }
+      else
+      {
+        ++sc.upper_elements;
+        if (row_of[k] >= sc.ny - sp.platen_rows)
+          top.members.push_back(k);
+      }
+    }
+    sc.base = s.add_group(base);
+    sc.platen = s.add_group(top);
+    sc.slide_start = sp.pressure_ramp;
+    s.setup();
+    return sc;
+  }
+} // namespace dem
