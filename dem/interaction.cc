@@ -298,8 +298,13 @@ namespace dem
       const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
       const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, tf);
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
-      dwa = correct_side(a, nx, ny, sa, ta);
-      dwb = correct_side(b, nx, ny, sb, tb);
+      // contact and partial sides take the element's deviatoric scaling b but not
+      // its shift a = sigma_m (1 - M): they carry no volumetric part P (no D terms),
+      // and the shift fed the element's mean stress back into them -- in a
+      // plane-strain sliding scene a debris element with two partial pairs went to
+      // 1e14 Pa in tension while its pairs were 10-13 % overlapped
+      dwa = correct_side(a, nx, ny, sa, ta, false);
+      dwb = correct_side(b, nx, ny, sb, tb, false);
       const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
       const double ds = sa - sb, dt = ta - tb;
       // backward-Euler dissipation, as for linked pairs (System::correction_force_pass)

@@ -3,7 +3,6 @@
 #include "bond_law.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -176,7 +175,6 @@ namespace dem
     for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
-    ps_be_ = std::getenv("PS_BE_EL") != nullptr;
     update_topology();
     if (prm.interaction.contacts)
     {
@@ -744,17 +742,17 @@ namespace dem
           // sigma_zz correction takes part of it back, so P is re-anchored at its
           // continuum value (lambda / K) sigma_m
           const double p0 = e.p_side[k];
-          const double p1 = plane_stress ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
+          // elements not measured by the least-squares fit of a full neighbourhood
+          // (free faces, corners, debris) re-anchor too in plane strain: their
+          // measures are not affine under non-affine plastic flow, and keeping P let
+          // it ratchet to -4.9 GPa against sigma_m = -0.65 GPa on debris in the
+          // sliding scene
+          const bool reanchor =
+              plane_stress ||
+              e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares);
+          const double p1 = reanchor ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
           energy.plastic += e.volume0[k] * (volumetric_energy_density(k, p0, tszz_[k]) -
                                             volumetric_energy_density(k, p1, szz));
-          if (plane_stress && ps_be_)
-          {
-            const double dxx = tsxx_[k] - sxx, dyy = tsyy_[k] - syy, dxy = tsxy_[k] - sxy;
-            energy.plastic -= e.volume0[k] *
-                              (dxx * dxx + dyy * dyy - 2.0 * c.nu * dxx * dyy +
-                               2.0 * (1.0 + c.nu) * dxy * dxy) /
-                              (2.0 * c.E);
-          }
           e.p_side[k] = p1;
         }
       }
@@ -775,9 +773,10 @@ namespace dem
   // Applies element el's return map to one of its sides (sigma, tau) and returns
   // the side's plastic work increment (DESIGN.md 3.6): the local tensor at the face
   // is (sigma_nn, sigma_nt, sigma_tt = t.sigma_hat.t, sigma_zz), trial and corrected.
-  double System::correct_side(int el, double nx, double ny, double &sig, double &tau) const
+  double System::correct_side(int el, double nx, double ny, double &sig, double &tau,
+                              bool shift) const
   {
-    const double a = map_a_[el], b = map_b_[el];
+    const double a = shift ? map_a_[el] : 0.0, b = map_b_[el];
     if (a == 0.0 && b == 1.0)
       return 0.0;
     const double ttt = tsxx_[el] * ny * ny - 2.0 * tsxy_[el] * nx * ny + tsyy_[el] * nx * nx;

@@ -181,7 +181,8 @@ namespace dem
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
-    double correct_side(int el, double nx, double ny, double &sig, double &tau) const;
+    double correct_side(int el, double nx, double ny, double &sig, double &tau,
+                        bool shift = true) const;
     // contacts, welding and fracture (interaction.cc)
     void sync_contacts(bool force);
     void contact_pass();
@@ -197,7 +198,6 @@ namespace dem
     MaterialConstants mc_{};
     HardeningCurve curve_;
     double dt_ = 0.0;
-    bool ps_be_ = false;
 
     // scratch per pair
     Vec dr_, du_, de0_, dg0_, inv_den_, mid_;

@@ -199,9 +199,8 @@ namespace
   {
     const PlaneState ps = GetParam();
     const double pressure = 250e6, pull = 20e6; // contact sigma = sqrt(3) p = 433 MPa > p0
-    // W_weld chosen so that about half of the interface welds (plane stress does
-    // about 2.5 times more plastic work in the interface rows here)
-    const double W = ps == PlaneState::plane_stress ? 100e6 : 40e6;
+    // W_weld chosen so that about half of the interface welds
+    const double W = ps == PlaneState::plane_stress ? 120e6 : 150e6;
     const WeldRun w = press_shear_pull(ps, true, pressure, pull, W);
     const WeldRun u = press_shear_pull(ps, false, pressure, pull, W);
     std::printf("%s: welded area %.4e m^2 = %.3f faces; pair work under p > p0 / W_weld %.3f "
