@@ -33,6 +33,8 @@ add_compile_options($<$<CONFIG:Release>:-O3> $<$<CONFIG:Release>:-DNDEBUG>)
 
 # --- the DEM core: no deal.II headers, builds in seconds -----------------------
 add_subdirectory(dem)
+# --- snapshots (HDF5, no deal.II) ----------------------------------------------
+add_subdirectory(output)
 # --- deal.II modules and apps ---------------------------------------------------
 add_subdirectory(apps)
 

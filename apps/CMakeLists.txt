@@ -26,3 +26,7 @@ function(fdc_add_app name)
 endfunction()
 
 fdc_add_app(specimen_test specimen_test.cc)
+
+fdc_add_app(coupled_slide coupled_slide.cc)
+target_link_libraries(coupled_slide fdc_output)
+target_compile_definitions(coupled_slide PRIVATE FDC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,34 @@
+// ParameterHandler declarations of the sliding scene (coupled_slide): subsections
+// Model, Scene, Loading, Run, and Output's sliding entries.
+#pragma once
+
+#include "dem/slide.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace app
+{
+  struct SlideOutputParameters
+  {
+    double output_interval = 1e-6;    ///< sliding distance between output rows, m
+    std::vector<double> snapshots;    ///< sliding distances of snapshots and pictures, m
+    double fragment_threshold = 0.5;  ///< k_link above which a pair joins a piece
+  };
+
+  struct SlideParameters
+  {
+    std::string model = "pure DEM";
+    dem::SlideSceneParameters scene;
+    dem::SlideRunParameters run;
+    SlideOutputParameters out;
+    unsigned long max_steps = 0;
+  };
+
+  void declare_slide(dealii::ParameterHandler &prm);
+  /// Throws std::invalid_argument naming Subsection/Entry on bad input; dt is the
+  /// DEM time step (for the Run/Max steps check).
+  SlideParameters parse_slide(dealii::ParameterHandler &prm);
+} // namespace app

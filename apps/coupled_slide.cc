@@ -1,0 +1,342 @@
+// coupled_slide: the sliding scene of the paper's Fig. 1 (DESIGN.md 4). This
+// version runs Model = pure DEM: both blocks are discrete elements with contacts,
+// cold welding and dissipative fracture. Writes OUTPUT_DIR/timeseries.csv,
+// fragments.csv, snapshot_NNNN.h5 + snapshots.xdmf (ParaView), summary.json and PNG
+// pictures (scripts/slide_pictures.py).
+//
+//   coupled_slide [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
+#include "apps/common/cli.h"
+#include "apps/common/parameters_io.h"
+#include "apps/common/slide_parameters.h"
+#include "dem/io_util.h"
+#include "dem/json.h"
+#include "dem/slide.h"
+#include "output/snapshot.h"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace
+{
+  std::string timeseries_header()
+  {
+    return "time_s,sliding_distance_m,normal_force_N,tangential_force_N,cof,cof_window_mean,"
+           "fragments,load_carrying,rolling,wedges,transfer,mean_fragment_elements,"
+           "lower_in_upper,upper_in_lower,linked_pairs,welding_pairs,breaking_pairs,"
+           "unlinked_pairs,touching_pairs,welded_area_m2,broken_area_m2,kinetic_J,elastic_J,"
+           "plastic_J,damping_J,fracture_J,friction_J,welding_J,remeasure_J,external_work_J,"
+           "energy_balance_J\n";
+  }
+
+  std::string timeseries_row(const dem::SlideRow &r)
+  {
+    std::ostringstream os;
+    os.precision(10);
+    const auto &e = r.energy;
+    os << r.time << ',' << r.distance << ',' << r.fn << ',' << r.ft << ',' << r.cof << ','
+       << r.cof_mean << ',' << r.fragments << ',' << r.load_carrying << ',' << r.rolling << ','
+       << r.wedges << ',' << r.transfer << ',' << r.mean_fragment_elements << ','
+       << r.lower_in_upper << ',' << r.upper_in_lower << ',' << r.pairs.linked << ','
+       << r.pairs.welding << ',' << r.pairs.breaking << ',' << r.pairs.unlinked << ','
+       << r.pairs.touching << ',' << r.welded_area << ',' << r.broken_area << ',' << e.kinetic
+       << ',' << e.elastic << ',' << e.plastic << ',' << e.damping << ',' << e.fracture << ','
+       << e.friction << ',' << e.welding << ',' << e.remeasure << ',' << e.external << ','
+       << e.balance() << '\n';
+    return os.str();
+  }
+
+  std::string fragments_header()
+  {
+    return "output,sliding_distance_m,fragment,class,elements,from_lower,from_upper,area_m2,"
+           "equivalent_diameter_m,aspect_ratio,omega_rad_per_s,cx_m,cy_m,vx_m_per_s,vy_m_per_s,"
+           "bonds_lower,bonds_upper,contacts_lower,contacts_upper,load_carrying\n";
+  }
+
+  void fragment_rows(std::ostringstream &os, std::size_t out, double dist,
+                     const dem::BodyAnalysis &a)
+  {
+    os.precision(8);
+    for (std::size_t k = 0; k < a.fragments.size(); ++k)
+    {
+      const auto &f = a.fragments[k];
+      os << out << ',' << dist << ',' << k << ',' << dem::fragment_class_name(f.cls) << ','
+         << f.elements << ',' << f.from_lower << ',' << f.from_upper << ',' << f.area << ','
+         << f.d_eq << ',' << f.aspect << ',' << f.omega << ',' << f.cx << ',' << f.cy << ','
+         << f.vx << ',' << f.vy << ',' << f.bonds_lower << ',' << f.bonds_upper << ','
+         << f.contacts_lower << ',' << f.contacts_upper << ',' << (f.load_carrying ? 1 : 0)
+         << '\n';
+    }
+  }
+
+  /// The directory of this executable's source tree scripts (for the pictures).
+  std::string pictures_script(const char *argv0)
+  {
+    const char *env = std::getenv("FDC_SCRIPTS");
+    if (env)
+      return std::string(env) + "/slide_pictures.py";
+    return std::string(FDC_SOURCE_DIR) + "/scripts/slide_pictures.py";
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  auto declare = [](dealii::ParameterHandler &prm)
+  {
+    app::declare_material(prm);
+    app::declare_dem(prm);
+    app::declare_interaction(prm);
+    app::declare_slide(prm);
+    app::declare_output(prm);
+  };
+  const std::string script = pictures_script(argv[0]);
+  auto run = [&](dealii::ParameterHandler &prm) -> int
+  {
+    // everything is parsed and checked before anything is written
+    const dem::Material mat = app::parse_material(prm);
+    dem::DEMParameters dem_prm = app::parse_dem(prm);
+    app::parse_interaction(prm, dem_prm);
+    const app::SlideParameters sp = app::parse_slide(prm);
+    const app::OutputParameters out = app::parse_output(prm);
+    if (sp.model != "pure DEM")
+      throw std::invalid_argument(
+          "Model/Model = " + sp.model +
+          " is not available in this version: the FE bulk blocks and the handshake zone "
+          "come with issues 5 and 6; use Model/Model = pure DEM");
+    const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
+
+    dealii::TimerOutput timer(std::cout, dealii::TimerOutput::never,
+                              dealii::TimerOutput::wall_times);
+    dem::SlideRun *runp = nullptr;
+    std::unique_ptr<dem::SlideRun> holder;
+    {
+      dealii::TimerOutput::Scope t(timer, "scene");
+      holder = std::make_unique<dem::SlideRun>(mat, dem_prm, sp.scene, sp.run);
+      runp = holder.get();
+    }
+    dem::SlideRun &run = *runp;
+    const double dt = run.sys.dt();
+    const double steps_needed = run.end_time() / dt;
+    if (steps_needed > static_cast<double>(sp.max_steps))
+    {
+      std::ostringstream os;
+      os << "Run/Sliding distance = " << sp.run.sliding_distance << " m needs "
+         << static_cast<unsigned long>(steps_needed) << " time steps of " << dt
+         << " s, more than Run/Max steps = " << sp.max_steps
+         << ": shorten the slide or raise Run/Max steps";
+      throw std::invalid_argument(os.str());
+    }
+    // the output directory must be writable before hours of work
+    dem::make_directories(out.directory);
+    dem::write_file_atomic(out.directory + "/.write_test", "");
+    std::remove((out.directory + "/.write_test").c_str());
+
+    const auto &sc = run.scene;
+    std::printf("coupled_slide: Model = pure DEM, %s, %.4g x %.4g um, d = %.3g um: %zu elements "
+                "(%zu lower, %zu upper), %zu pairs\n",
+                pe ? "plane strain" : "plane stress", sc.length * 1e6, sp.scene.height * 1e6,
+                dem_prm.element_size * 1e6, run.sys.e.size(), sc.lower_elements,
+                sc.upper_elements, run.sys.p.size());
+    std::printf("  surfaces: Sm %.2f / %.2f um (requested %.2f), Rmax %.2f / %.2f um (requested "
+                "%.2f), %zu / %zu asperities\n",
+                sc.lower.sm * 1e6, sc.upper.sm * 1e6, sp.scene.sm * 1e6, sc.lower.rmax * 1e6,
+                sc.upper.rmax * 1e6, sp.scene.rmax * 1e6, sc.lower.asperities,
+                sc.upper.asperities);
+    std::printf("  pressure %.4g MPa, speed %.3g m/s, slide %.4g um, dt %.3g s, %.0f steps, "
+                "mu_contact %.3g, p0 %.4g MPa, W_weld %.4g MJ/m^3, W_fract %.4g MJ/m^3\n",
+                sp.scene.pressure / 1e6, sp.scene.speed, sp.run.sliding_distance * 1e6, dt,
+                steps_needed, dem_prm.interaction.friction, dem_prm.interaction.weld_p0 / 1e6,
+                dem_prm.interaction.weld_w0 / 1e6, dem_prm.interaction.w_fract / 1e6);
+    std::fflush(stdout);
+
+    std::ostringstream ts, fr;
+    ts << timeseries_header();
+    fr << fragments_header();
+    std::vector<double> snaps = sp.out.snapshots;
+    if (snaps.empty())
+      snaps = {0.0, sp.run.sliding_distance};
+    std::size_t next_snap = 0;
+    std::vector<output::SnapshotData> written;
+    std::vector<unsigned int> written_idx;
+    std::vector<double> snap_distances;
+    auto snapshot = [&](const dem::BodyAnalysis &a)
+    {
+      dealii::TimerOutput::Scope t(timer, "snapshots");
+      output::SnapshotData d = output::collect(run.sys, a.components.label, run.distance());
+      const auto idx = static_cast<unsigned int>(written.size());
+      output::write_snapshot(out.directory, idx, d);
+      // the XDMF index needs only sizes and times: keep light copies
+      output::SnapshotData light;
+      light.time = d.time;
+      light.distance = d.distance;
+      light.x.resize(d.x.size());
+      written.push_back(std::move(light));
+      written_idx.push_back(idx);
+      snap_distances.push_back(run.distance());
+      output::write_xdmf(out.directory, written, written_idx);
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    double last_print = -10.0;
+    std::size_t out_index = 0;
+    std::size_t steps_at_print = 0;
+    double wall_at_print = 0.0;
+    while (true)
+    {
+      dem::BodyAnalysis a;
+      {
+        dealii::TimerOutput::Scope t(timer, "observers");
+        run.observe();
+        a = run.analysis();
+        ts << timeseries_row(run.rows.back());
+        fragment_rows(fr, out_index, run.distance(), a);
+      }
+      while (next_snap < snaps.size() && run.distance() >= snaps[next_snap] - 1e-12)
+      {
+        snapshot(a);
+        ++next_snap;
+      }
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const bool last = run.done();
+      if (wall - last_print > 5.0 || last)
+      {
+        const double f = run.fraction();
+        const double sps = (static_cast<double>(run.sys.step_count - steps_at_print)) /
+                           std::max(1e-9, wall - wall_at_print);
+        const auto &r = run.rows.back();
+        std::printf("  %5.1f %%  slide %8.3f um  COF %6.3f (window %6.3f)  fragments %3zu "
+                    "(load-carrying %zu)  welding %zu breaking %zu  %7.0f steps/s  ETA %7.1f s\n",
+                    100.0 * f, run.distance() * 1e6, r.cof, r.cof_mean, r.fragments,
+                    r.load_carrying, r.pairs.welding, r.pairs.breaking, sps,
+                    f > 0 ? wall * (1.0 - f) / f : 0.0);
+        std::fflush(stdout);
+        last_print = wall, steps_at_print = run.sys.step_count, wall_at_print = wall;
+      }
+      if (!std::isfinite(run.rows.back().energy.kinetic))
+        throw std::runtime_error("coupled_slide: the run became unstable (non-finite energy) at "
+                                 "step " +
+                                 std::to_string(run.sys.step_count) +
+                                 "; the files written so far are kept");
+      if (last)
+        break;
+      {
+        dealii::TimerOutput::Scope t(timer, "DEM steps");
+        run.step_to_next_output();
+      }
+      ++out_index;
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    {
+      dealii::TimerOutput::Scope t(timer, "files");
+      dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
+      dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+    }
+    // summary: mean COF over thirds of the slide (stages are not detected
+    // automatically), fragments at the end, energy balance
+    const auto &rows = run.rows;
+    double thirds[3] = {0, 0, 0};
+    int nthird[3] = {0, 0, 0};
+    for (const auto &r : rows)
+      if (r.distance > 0)
+      {
+        const int k = std::min(2, static_cast<int>(3.0 * r.distance / sp.run.sliding_distance));
+        thirds[k] += r.cof, ++nthird[k];
+      }
+    const dem::BodyAnalysis fin = run.analysis();
+    std::size_t max_el = 0;
+    double sum_el = 0, sum_d = 0;
+    for (const auto &f : fin.fragments)
+      max_el = std::max(max_el, f.elements), sum_el += static_cast<double>(f.elements),
+      sum_d += f.d_eq;
+    const auto &lr = rows.back();
+    const double balance_err =
+        lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
+    dem::JsonObject j;
+    j.text("model", "pure DEM")
+        .text("plane_state", pe ? "plane strain" : "plane stress")
+        .num("length_m", sc.length)
+        .num("height_m", sp.scene.height)
+        .num("element_size_m", dem_prm.element_size)
+        .num("lower_elements", static_cast<double>(sc.lower_elements))
+        .num("upper_elements", static_cast<double>(sc.upper_elements))
+        .num("requested_sm_m", sp.scene.sm)
+        .num("lower_sm_m", sc.lower.sm)
+        .num("upper_sm_m", sc.upper.sm)
+        .num("requested_rmax_m", sp.scene.rmax)
+        .num("lower_rmax_m", sc.lower.rmax)
+        .num("upper_rmax_m", sc.upper.rmax)
+        .num("lower_asperities", static_cast<double>(sc.lower.asperities))
+        .num("upper_asperities", static_cast<double>(sc.upper.asperities))
+        .num("pressure_Pa", sp.scene.pressure)
+        .num("sliding_speed_m_per_s", sp.scene.speed)
+        .num("sliding_distance_m", run.distance())
+        .num("time_step_s", dt)
+        .text("stages", "not detected automatically; COF means over thirds of the slide")
+        .num("mean_cof_first_third", nthird[0] ? thirds[0] / nthird[0] : 0)
+        .num("mean_cof_second_third", nthird[1] ? thirds[1] / nthird[1] : 0)
+        .num("mean_cof_last_third", nthird[2] ? thirds[2] / nthird[2] : 0)
+        .num("final_cof_window_mean", lr.cof_mean)
+        .num("fragments", static_cast<double>(fin.fragments.size()))
+        .num("load_carrying_fragments", static_cast<double>(lr.load_carrying))
+        .num("rolling_fragments", static_cast<double>(lr.rolling))
+        .num("wedge_fragments", static_cast<double>(lr.wedges))
+        .num("transfer_fragments", static_cast<double>(lr.transfer))
+        .num("mean_fragment_elements",
+             fin.fragments.empty() ? 0 : sum_el / static_cast<double>(fin.fragments.size()))
+        .num("max_fragment_elements", static_cast<double>(max_el))
+        .num("mean_fragment_diameter_m",
+             fin.fragments.empty() ? 0 : sum_d / static_cast<double>(fin.fragments.size()))
+        .num("lower_material_in_upper_body", static_cast<double>(fin.lower_in_upper))
+        .num("upper_material_in_lower_body", static_cast<double>(fin.upper_in_lower))
+        .flag("bodies_seized", fin.lower == fin.upper)
+        .num("welds_completed", static_cast<double>(run.sys.bonds.welds_completed))
+        .num("breaks_completed", static_cast<double>(run.sys.bonds.breaks_completed))
+        .num("energy_balance_error", balance_err)
+        .interaction(dem_prm.interaction)
+        .run(run.sys.e.size(), run.sys.step_count, wall,
+             static_cast<double>(run.sys.step_count) * static_cast<double>(run.sys.e.size()) /
+                 wall);
+    dem::write_file_atomic(out.directory + "/summary.json", j.str());
+    std::printf("\nsummary: slide %.4g um in %zu steps, %.1f s, %.3g element-steps/s\n"
+                "  mean COF by thirds of the slide %.3f / %.3f / %.3f, final window mean %.3f\n"
+                "  fragments %zu (load-carrying %zu, rolling %zu, wedges %zu, transfer %zu), "
+                "largest %zu elements; welds %zu, broken pairs %zu\n"
+                "  energy balance error %.3g of the work\n",
+                run.distance() * 1e6, run.sys.step_count, wall,
+                static_cast<double>(run.sys.step_count) * static_cast<double>(run.sys.e.size()) /
+                    wall,
+                nthird[0] ? thirds[0] / nthird[0] : 0, nthird[1] ? thirds[1] / nthird[1] : 0,
+                nthird[2] ? thirds[2] / nthird[2] : 0, lr.cof_mean, fin.fragments.size(),
+                lr.load_carrying, lr.rolling, lr.wedges, lr.transfer, max_el,
+                run.sys.bonds.welds_completed, run.sys.bonds.breaks_completed, balance_err);
+    timer.print_summary();
+    if (out.picture)
+    {
+      dealii::TimerOutput::Scope t(timer, "pictures");
+      // Debian's interpreter, which has python3-matplotlib and python3-h5py
+      const char *py = std::system("test -x /usr/bin/python3") == 0 ? "/usr/bin/python3" : "python3";
+      const std::string cmd = std::string(py) + " '" + script + "' '" + out.directory + "' > '" +
+                              out.directory + "/pictures.log' 2>&1";
+      if (std::system(cmd.c_str()) == 0)
+        std::printf("  pictures: %s/cof.png, %s/zone_*.png\n", out.directory.c_str(),
+                    out.directory.c_str());
+      else
+        std::printf("  (no pictures: %s failed, see %s/pictures.log; python3-matplotlib and "
+                    "python3-h5py are installed by scripts/setup.sh)\n",
+                    script.c_str(), out.directory.c_str());
+    }
+    std::printf("  files: %s/{timeseries.csv,fragments.csv,summary.json,snapshots.xdmf,"
+                "snapshot_*.h5}\n",
+                out.directory.c_str());
+    return 0;
+  };
+  return app::run_app(argc, argv, "coupled_slide", declare, run);
+}

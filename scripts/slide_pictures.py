@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Pictures of a coupled_slide run: OUTPUT_DIR/cof.png (COF against the sliding
+distance, instantaneous and window mean, like the paper's Fig. 6) and, for every
+snapshot, OUTPUT_DIR/zone_NNNN.png: the contact zone coloured by origin, by bonded
+piece (bodies grey, fragments in colours) and by plastic strain (Figs. 2-7).
+Usage: slide_pictures.py OUTPUT_DIR"""
+import csv
+import glob
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def save(fig, path):
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def cof_picture(out):
+    rows = list(csv.DictReader(open(os.path.join(out, "timeseries.csv"))))
+    s = np.array([float(r["sliding_distance_m"]) for r in rows]) * 1e6
+    cof = np.array([float(r["cof"]) for r in rows])
+    mean = np.array([float(r["cof_window_mean"]) for r in rows])
+    frag = np.array([float(r["fragments"]) for r in rows])
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    ax.plot(s, cof, lw=0.6, color="0.6", label="COF")
+    ax.plot(s, mean, lw=2, color="C0", label="COF, window mean (100 points)")
+    ax.set_xlabel("sliding distance (um)")
+    ax.set_ylabel("COF = F_x / F_n")
+    ax.grid(True, alpha=0.3)
+    ax2 = ax.twinx()
+    ax2.plot(s, frag, lw=1, color="C3", label="fragments")
+    ax2.set_ylabel("fragments", color="C3")
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    ax.set_title("%s, %s: %d elements" % (summary.get("model", ""), summary.get("plane_state", ""),
+                                         summary["elements"]))
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper right", fontsize=8)
+    save(fig, os.path.join(out, "cof.png"))
+
+
+def zone_picture(out, h5file, d):
+    with h5py.File(h5file, "r") as f:
+        x, y = f["x"][:], f["y"][:]
+        origin, piece, eps = f["origin"][:], f["fragment"][:], f["eps_p"][:]
+        t, dist = f["time_distance"][:]
+    # the contact zone: where the two origins meet, +- 12 element sizes
+    lo = y[origin == 0].max() if np.any(origin == 0) else y.min()
+    hi = y[origin == 1].min() if np.any(origin == 1) else y.max()
+    ymin, ymax = min(lo, hi) - 12 * d, max(lo, hi) + 12 * d
+    sel = (y > ymin) & (y < ymax)
+    # bodies: the pieces holding the first and the last element
+    bodies = {piece[0], piece[-1]}
+    width = 13.0
+    aspect = (ymax - ymin) / (x.max() - x.min() + d)
+    fig, axs = plt.subplots(3, 1, figsize=(width, max(3.0, 3 * width * aspect + 1.5)), sharex=True)
+    size = (72.0 * width / ((x.max() - x.min()) / d)) ** 2 * 0.9
+    xs, ys = x[sel] * 1e6, y[sel] * 1e6
+    axs[0].scatter(xs, ys, s=size, c=np.where(origin[sel] == 0, "#4a7ab8", "#d9822b"), marker="h",
+                   linewidths=0)
+    axs[0].set_title("origin (blue lower, orange upper) at %.2f um of sliding" % (dist * 1e6))
+    col = np.array(["#bbbbbb"] * sel.sum(), dtype=object)
+    pal = plt.get_cmap("tab20")
+    ps = piece[sel]
+    for k, pid in enumerate(sorted(set(ps) - bodies)):
+        col[ps == pid] = matplotlib.colors.to_hex(pal(k % 20))
+    axs[1].scatter(xs, ys, s=size, c=list(col), marker="h", linewidths=0)
+    axs[1].set_title("bonded pieces: bodies grey, third-body fragments coloured")
+    sc = axs[2].scatter(xs, ys, s=size, c=eps[sel], cmap="inferno", vmin=0,
+                        vmax=max(0.05, np.percentile(eps[sel], 99)), marker="h", linewidths=0)
+    axs[2].set_title("equivalent plastic strain")
+    fig.colorbar(sc, ax=axs[2], orientation="horizontal", fraction=0.08, pad=0.25)
+    for ax in axs:
+        ax.set_aspect("equal")
+        ax.set_ylabel("y (um)")
+    axs[2].set_xlabel("x (um)")
+    fig.tight_layout()
+    base = os.path.basename(h5file).replace("snapshot_", "zone_").replace(".h5", ".png")
+    save(fig, os.path.join(out, base))
+
+
+def main():
+    out = sys.argv[1]
+    cof_picture(out)
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    d = summary["element_size_m"]
+    for h5 in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
+        zone_picture(out, h5, d)
+
+
+if __name__ == "__main__":
+    main()
