@@ -33,7 +33,7 @@ namespace
            "lower_in_upper,upper_in_lower,linked_pairs,welding_pairs,breaking_pairs,"
            "unlinked_pairs,touching_pairs,welded_area_m2,broken_area_m2,kinetic_J,elastic_J,"
            "plastic_J,damping_J,fracture_J,friction_J,welding_J,remeasure_J,external_work_J,"
-           "energy_balance_J\n";
+           "energy_balance_J,max_speed_m_per_s\n";
   }
 
   std::string timeseries_row(const dem::SlideRow &r)
@@ -49,7 +49,7 @@ namespace
        << r.pairs.touching << ',' << r.welded_area << ',' << r.broken_area << ',' << e.kinetic
        << ',' << e.elastic << ',' << e.plastic << ',' << e.damping << ',' << e.fracture << ','
        << e.friction << ',' << e.welding << ',' << e.remeasure << ',' << e.external << ','
-       << e.balance() << '\n';
+       << e.balance() << ',' << r.max_speed << '\n';
     return os.str();
   }
 
@@ -212,9 +212,10 @@ int main(int argc, char **argv)
                            std::max(1e-9, wall - wall_at_print);
         const auto &r = run.rows.back();
         std::printf("  %5.1f %%  slide %8.3f um  COF %6.3f (window %6.3f)  fragments %3zu "
-                    "(load-carrying %zu)  welding %zu breaking %zu  %7.0f steps/s  ETA %7.1f s\n",
+                    "(load-carrying %zu)  welding %zu breaking %zu  v_max %.3g m/s  %7.0f steps/s  "
+                    "ETA %7.1f s\n",
                     100.0 * f, run.distance() * 1e6, r.cof, r.cof_mean, r.fragments,
-                    r.load_carrying, r.pairs.welding, r.pairs.breaking, sps,
+                    r.load_carrying, r.pairs.welding, r.pairs.breaking, r.max_speed, sps,
                     f > 0 ? wall * (1.0 - f) / f : 0.0);
         std::fflush(stdout);
         last_print = wall, steps_at_print = run.sys.step_count, wall_at_print = wall;

@@ -64,6 +64,20 @@ namespace dem
       xmin = 0.0, xmax = box.lx;
     if (box.periodic_y)
       ymin = 0.0, ymax = box.ly;
+    else if (box.ly > 0.0)
+    {
+      // the grid covers at most the box and half its height around it: an element
+      // thrown far out would otherwise stretch it to millions of cells (measured: a
+      // 90 x 175,000 grid refilled every step). Elements outside are clamped into the
+      // edge cells, which keeps every pair within the cut-off in neighbouring cells.
+      ymin = std::max(ymin, -0.5 * box.ly);
+      ymax = std::min(ymax, 1.5 * box.ly);
+    }
+    if (!box.periodic_x && box.lx > 0.0)
+    {
+      xmin = std::max(xmin, -0.5 * box.lx);
+      xmax = std::min(xmax, 1.5 * box.lx);
+    }
     // cells at least cut wide; periodic directions with fewer than 3 cells would
     // visit a cell twice: the duplicates are removed below
     const long ncx = std::max(1L, static_cast<long>((xmax - xmin) / cut_));

@@ -78,6 +78,8 @@ namespace dem
     r.pairs = sys.pair_counts();
     r.welded_area = sys.bonds.welded_area;
     r.broken_area = sys.bonds.broken_area;
+    for (std::size_t k = 0; k < sys.e.n_local; ++k)
+      r.max_speed = std::max(r.max_speed, std::hypot(sys.e.vx[k], sys.e.vy[k]));
     r.energy = sys.energy_report();
     rows.push_back(r);
     return rows.back();

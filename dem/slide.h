@@ -30,6 +30,7 @@ namespace dem
     std::size_t lower_in_upper = 0, upper_in_lower = 0;
     PairCounts pairs;
     double welded_area = 0, broken_area = 0; ///< cumulative, m^2
+    double max_speed = 0;                    ///< fastest element, m/s
     EnergyReport energy;
   };
 

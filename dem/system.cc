@@ -2,6 +2,7 @@
 
 #include "bond_law.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -766,7 +767,11 @@ namespace dem
         double lnv = e.ln_j[k];
         if (plane_stress)
           lnv += e.eps_zz_p[k] - mc_.nu / mc_.E * (e.sxx[k] + e.syy[k]);
-        jr_[k] = std::exp(lnv) * e.radius[k];
+        // J held in [0.5, 2]: the pair-based measure of an element with one or two
+        // links integrates that pair's plastic compression as volume, and on debris in
+        // the sliding scene the face areas S0 J R / q then grew without bound (an
+        // element reached 2.7e6 m/s); no element of a test comes near the bounds
+        jr_[k] = std::exp(std::clamp(lnv, -0.6931471805599453, 0.6931471805599453)) * e.radius[k];
       }
   }
 

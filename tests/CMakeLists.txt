@@ -9,7 +9,8 @@ add_executable(dem_unit_tests
   unit/test_contact_search.cc
   unit/test_boundary_groups.cc
   unit/test_bonds.cc
-  unit/test_fracture.cc)
+  unit/test_fracture.cc
+  unit/test_slide.cc)
 target_link_libraries(dem_unit_tests PRIVATE dem GTest::gtest_main)
 target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)

@@ -1,0 +1,290 @@
+// The sliding scene (issue 4): surface generator, fragment detection on constructed
+// configurations, COF observer, determinism of a small scene.
+#include "dem/fragments.h"
+#include "dem/packing.h"
+#include "dem/slide.h"
+#include "dem/surface.h"
+#include "lattice_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace
+{
+  TEST(Surface, GeneratorGivesRequestedSmAndRmaxOverALongProfile)
+  {
+    // 100 mm of profile at the paper's Sm = 23 um, Rmax = 5 um: ~4300 asperities
+    for (std::uint64_t seed : {1u, 2u, 3u})
+    {
+      const dem::SurfaceProfile p = dem::make_profile(0.1, 23e-6, 5e-6, seed);
+      const dem::ProfileStats s = dem::measure_profile(p, 2000000);
+      std::printf("seed %lu: Sm %.3f um, Rmax %.3f um, Ra %.3f um, %zu asperities\n",
+                  static_cast<unsigned long>(seed), s.sm * 1e6, s.rmax * 1e6, s.ra * 1e6,
+                  s.asperities);
+      // the issue: within 15 % of the request (arches lower than the mean line do not
+      // cross it, so the measured Sm is a few % above the requested one)
+      EXPECT_NEAR(s.sm, 23e-6, 0.15 * 23e-6);
+      EXPECT_NEAR(s.rmax, 5e-6, 0.15 * 5e-6);
+    }
+    // the paper's 1000 um scene has > 40 asperities
+    const dem::ProfileStats s = dem::measure_profile(dem::make_profile(1000e-6, 23e-6, 5e-6, 1));
+    EXPECT_GT(s.asperities, 40u);
+  }
+
+  // Two bodies (lower block with the base, upper block with the platen) and
+  // constructed clusters between them.
+  struct Construct
+  {
+    dem::System s;
+    std::size_t base = 0, platen = 0;
+    std::size_t lower_n = 0, upper_n = 0;
+    dem::HexGeometry g{1e-6, 7800};
+    Construct()
+    {
+      s.material = test::bronze();
+      s.box = dem::periodic_box(20, 40, g.d, true, false);
+      s.box.ly = 1.0;
+      dem::add_hex_block(s.e, 20, 4, 0.25 * g.d, 0.0, g, dem::Origin::lower);
+      lower_n = s.e.size();
+      dem::add_hex_block(s.e, 20, 4, 0.25 * g.d, 20 * g.d, g, dem::Origin::upper);
+      upper_n = s.e.size() - lower_n;
+      base = 0;
+      platen = s.e.size() - 1;
+    }
+    /// Adds a 3-element cluster (a triangle) at (x, y) with the given origin.
+    std::vector<std::size_t> cluster(double x, double y, dem::Origin o)
+    {
+      const std::size_t n0 = s.e.size();
+      dem::Elements c;
+      dem::add_hex_block(c, 2, 2, x, y, g, o);
+      for (std::size_t k = 0; k < 3; ++k) // three of the four: a triangle
+      {
+        s.e.resize(s.e.size() + 1);
+        const std::size_t m = s.e.size() - 1;
+        s.e.x[m] = c.x[k], s.e.y[m] = c.y[k], s.e.radius[m] = g.radius;
+        s.e.volume0[m] = g.volume, s.e.mass[m] = g.mass, s.e.inv_mass[m] = 1 / g.mass;
+        s.e.inertia[m] = g.inertia, s.e.inv_inertia[m] = 1 / g.inertia;
+        s.e.origin[m] = static_cast<std::uint8_t>(o);
+        s.e.gid[m] = static_cast<std::int64_t>(m);
+      }
+      s.e.n_local = s.e.size();
+      std::vector<std::size_t> ids;
+      for (std::size_t k = n0; k < s.e.size(); ++k)
+        ids.push_back(k);
+      return ids;
+    }
+    void link_all() { dem::link_neighbours(s.e, s.p, s.box, g, true); }
+    /// A bond (k_link) between two elements.
+    void bond(std::size_t a, std::size_t b, double k)
+    {
+      double rx = s.e.x[b] - s.e.x[a], ry = s.e.y[b] - s.e.y[a];
+      const std::size_t q = s.p.add_linked(static_cast<int>(a), static_cast<int>(b), g.radius,
+                                           g.radius, g.face_area, rx, ry);
+      if (k < 1.0)
+        s.p.stage[q] = static_cast<std::uint8_t>(dem::PairStage::welding), s.p.k_link[q] = k;
+    }
+  };
+
+  TEST(Fragments, FreeClusterWeldedClusterAndBridgingClusterAreTold)
+  {
+    // a free, spinning cluster in the gap
+    {
+      Construct c;
+      auto ids = c.cluster(8e-6, 10e-6, dem::Origin::lower);
+      c.link_all();
+      for (auto k : ids) // rigid rotation about the cluster centre at 5e6 rad/s
+      {
+        const double cx = (c.s.e.x[ids[0]] + c.s.e.x[ids[1]] + c.s.e.x[ids[2]]) / 3;
+        const double cy = (c.s.e.y[ids[0]] + c.s.e.y[ids[1]] + c.s.e.y[ids[2]]) / 3;
+        c.s.e.vx[k] = -5e6 * (c.s.e.y[k] - cy), c.s.e.vy[k] = 5e6 * (c.s.e.x[k] - cx);
+        c.s.e.omega[k] = 5e6;
+      }
+      const dem::BodyAnalysis a = dem::analyze_fragments(c.s, c.base, c.platen, 0.5, 5.0);
+      ASSERT_EQ(a.fragments.size(), 1u);
+      const auto &f = a.fragments[0];
+      EXPECT_EQ(f.elements, 3u);
+      EXPECT_EQ(f.bonds_lower + f.bonds_upper + f.contacts_lower + f.contacts_upper, 0u);
+      EXPECT_FALSE(f.load_carrying);
+      // a triangle of three disks: equiaxed (aspect 1 to round-off)
+      EXPECT_NEAR(f.aspect, 1.0, 1e-9);
+      EXPECT_NEAR(f.omega, 5e6, 1e-6 * 5e6);
+      EXPECT_EQ(f.cls, dem::FragmentClass::rolling);
+      EXPECT_NEAR(f.area, 3 * c.g.volume / c.g.d, 1e-20);
+    }
+    // a cluster of upper material welded (k = 0.3, below the piece threshold) onto the
+    // lower body: transfer; the same of lower material: a wedge
+    for (const auto origin : {dem::Origin::upper, dem::Origin::lower})
+    {
+      Construct c;
+      // on top of the lower block's top row (row 3 at y = 3 * 0.866 d)
+      // (0.05 d above the lattice position, so that the lattice links stop at the block)
+      auto ids = c.cluster(5.25e-6, 3 * 0.8660254 * 1e-6 + 0.8660254e-6 + 0.05e-6, origin);
+      c.link_all();
+      // bond its lowest element to the block element just below-left (distance d)
+      std::size_t below = 0;
+      double best = 1e9;
+      for (std::size_t k = 0; k < c.lower_n; ++k)
+      {
+        const double dd = std::hypot(c.s.e.x[k] - c.s.e.x[ids[0]], c.s.e.y[k] - c.s.e.y[ids[0]]);
+        if (dd < best)
+          best = dd, below = k;
+      }
+      c.bond(below, ids[0], 0.3);
+      const dem::BodyAnalysis a = dem::analyze_fragments(c.s, c.base, c.platen, 0.5, 5.0);
+      ASSERT_EQ(a.fragments.size(), 1u);
+      const auto &f = a.fragments[0];
+      EXPECT_EQ(f.bonds_lower, 1u);
+      EXPECT_EQ(f.bonds_upper, 0u);
+      EXPECT_FALSE(f.load_carrying);
+      EXPECT_EQ(f.cls, origin == dem::Origin::upper ? dem::FragmentClass::transfer
+                                                    : dem::FragmentClass::wedge);
+    }
+    // a column bridging both bodies through contacts: load-carrying; welded above the
+    // threshold to the lower body it becomes part of that body (transferred material)
+    {
+      Construct c;
+      // a column of elements stacked vertically from the lower block's top to the
+      // upper block's bottom (touching: distance exactly d)
+      const double d = c.g.d;
+      const double ytop = 3 * 0.8660254 * d, ybot = 20 * d;
+      c.link_all(); // the blocks; the column is linked by hand below
+      const std::size_t n0 = c.s.e.size();
+      // from 0.7 d above the lower block's top row to 0.7 d below the upper block's
+      // bottom row, spacing just under d (linked, touching both blocks)
+      const double y1 = ytop + 0.7 * d, y2 = ybot - 0.7 * d;
+      const std::size_t m = static_cast<std::size_t>(std::ceil((y2 - y1) / d)) + 1;
+      for (std::size_t q = 0; q < m; ++q)
+      {
+        const double y = y1 + (y2 - y1) * static_cast<double>(q) / static_cast<double>(m - 1);
+        c.s.e.resize(c.s.e.size() + 1);
+        const std::size_t k = c.s.e.size() - 1;
+        c.s.e.x[k] = 0.25 * d + 10.5 * d, c.s.e.y[k] = y;
+        c.s.e.radius[k] = c.g.radius, c.s.e.volume0[k] = c.g.volume, c.s.e.mass[k] = c.g.mass;
+        c.s.e.inertia[k] = c.g.inertia, c.s.e.inv_mass[k] = 1 / c.g.mass;
+        c.s.e.inv_inertia[k] = 1 / c.g.inertia;
+        c.s.e.origin[k] = static_cast<std::uint8_t>(dem::Origin::upper);
+      }
+      c.s.e.n_local = c.s.e.size();
+      for (std::size_t q = n0; q + 1 < c.s.e.size(); ++q)
+        c.bond(q, q + 1, 1.0);
+      // contacts at both ends: slightly overlapping pairs, unlinked
+      auto nearest = [&](std::size_t from, std::size_t to, std::size_t k)
+      {
+        std::size_t best = from;
+        double bd = 1e9;
+        for (std::size_t q = from; q < to; ++q)
+        {
+          const double dd = std::hypot(c.s.e.x[q] - c.s.e.x[k], c.s.e.y[q] - c.s.e.y[k]);
+          if (dd < bd)
+            bd = dd, best = q;
+        }
+        return best;
+      };
+      const std::size_t lo = nearest(0, c.lower_n, n0);
+      const std::size_t hi = nearest(c.lower_n, n0, c.s.e.size() - 1);
+      for (auto [a, b] : {std::pair<std::size_t, std::size_t>{lo, n0},
+                          std::pair<std::size_t, std::size_t>{hi, c.s.e.size() - 1}})
+      {
+        const double r = std::hypot(c.s.e.x[b] - c.s.e.x[a], c.s.e.y[b] - c.s.e.y[a]);
+        c.s.p.add_contact(static_cast<int>(a), static_cast<int>(b), c.g.radius, c.g.radius,
+                          c.g.face_area, r);
+      }
+      const dem::BodyAnalysis a = dem::analyze_fragments(c.s, c.base, c.platen, 0.5, 5.0);
+      ASSERT_EQ(a.fragments.size(), 1u) << m << " column elements";
+      EXPECT_TRUE(a.fragments[0].load_carrying);
+      EXPECT_EQ(a.fragments[0].contacts_lower, 1u);
+      EXPECT_EQ(a.fragments[0].contacts_upper, 1u);
+      // weld the bottom contact fully: the column joins the lower body
+      c.s.p.stage[c.s.p.size() - 2] = static_cast<std::uint8_t>(dem::PairStage::linked);
+      c.s.p.k_link[c.s.p.size() - 2] = 1.0;
+      const dem::BodyAnalysis b = dem::analyze_fragments(c.s, c.base, c.platen, 0.5, 5.0);
+      EXPECT_EQ(b.fragments.size(), 0u);
+      EXPECT_EQ(b.upper_in_lower, m);
+    }
+  }
+
+  dem::SlideRun small_run(dem::PlaneState ps)
+  {
+    dem::Material m = test::bronze();
+    dem::DEMParameters d;
+    d.element_size = 2e-6;
+    d.plane_state = ps;
+    dem::SlideSceneParameters sp;
+    sp.length = 100e-6;
+    sp.height = 50e-6;
+    dem::SlideRunParameters rp;
+    rp.sliding_distance = 2e-6;
+    rp.output_interval = 0.25e-6;
+    return dem::SlideRun(m, d, sp, rp);
+  }
+
+  TEST(Slide, CofIsThePlatenXReactionOverItsNormalForceAndRunsAreDeterministic)
+  {
+    for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
+    {
+      dem::SlideRun a = small_run(ps), b = small_run(ps);
+      while (!a.done())
+      {
+        a.step_to_next_output();
+        b.step_to_next_output();
+        const dem::SlideRow &ra = a.observe(), &rb = b.observe();
+        const auto &g = a.sys.groups[a.scene.platen];
+        // the observer is the platen's reaction (sum of internal forces on its rows)
+        double fx = 0, fy = 0;
+        for (std::size_t k : g.members)
+          fx += a.sys.e.fx[k], fy += a.sys.e.fy[k];
+        EXPECT_EQ(ra.fn, g.reaction_y);
+        EXPECT_DOUBLE_EQ(ra.ft, fx);
+        EXPECT_DOUBLE_EQ(ra.fn, fy);
+        if (ra.fn > 0.01 * a.scene_prm.pressure * a.scene.area)
+          EXPECT_DOUBLE_EQ(ra.cof, ra.ft / ra.fn);
+        // determinism: the same input gives bit-identical rows
+        EXPECT_EQ(ra.cof, rb.cof);
+        EXPECT_EQ(ra.energy.kinetic, rb.energy.kinetic);
+        EXPECT_EQ(ra.pairs.touching, rb.pairs.touching);
+      }
+      EXPECT_NEAR(a.distance(), 2e-6, 0.01e-6);
+      std::printf("%s: %zu elements, slide %.3f um, final COF %.3f, touching pairs %zu\n",
+                  ps == dem::PlaneState::plane_stress ? "plane stress" : "plane strain",
+                  a.sys.e.size(), a.distance() * 1e6, a.rows.back().cof,
+                  a.rows.back().pairs.touching);
+    }
+  }
+
+  TEST(Slide, BadSceneInputIsRefusedWithTheParameterName)
+  {
+    dem::Material m = test::bronze();
+    dem::DEMParameters d;
+    d.element_size = 2e-6;
+    dem::SlideRunParameters rp;
+    auto expect = [&](dem::SlideSceneParameters sp, dem::SlideRunParameters r, const char *what)
+    {
+      try
+      {
+        dem::SlideRun run(m, d, sp, r);
+        ADD_FAILURE() << "no error for " << what;
+      }
+      catch (const std::invalid_argument &e)
+      {
+        EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      }
+    };
+    dem::SlideSceneParameters sp;
+    sp.length = 100e-6;
+    sp.height = 50e-6;
+    auto big = sp;
+    big.rmax = 40e-6;
+    expect(big, rp, "Scene/Asperity height");
+    auto p0 = sp;
+    p0.pressure = 0;
+    expect(p0, rp, "Loading/Pressure");
+    auto v0 = sp;
+    v0.speed = -1;
+    expect(v0, rp, "Loading/Sliding speed");
+    auto r0 = rp;
+    r0.sliding_distance = 0;
+    expect(sp, r0, "Run/Sliding distance");
+  }
+} // namespace
