@@ -466,6 +466,15 @@ namespace dem
       {
         // Eq. 6: breaking begins; the pair leaves the lattice with its side values
         // and from the next step transmits k_link of its tension and bonded shear
+        // the volumetric part P the sides carry belongs to the elements' lattice: the
+        // pair leaves it without (its spring part is what it keeps; with P kept, a pair
+        // leaving a highly pressed element carried its pressure as a spring stress and
+        // the re-measure swung by 100 times the work of a sliding run)
+        const double pbar = (p.q_ij[k] * beta_a_[k] * e.p_side[p.i[k]] +
+                             p.q_ji[k] * beta_b_[k] * e.p_side[p.j[k]]) /
+                            (p.q_ij[k] + p.q_ji[k]);
+        p.s_ij[k] -= pbar;
+        p.s_ji[k] -= pbar;
         lattice_add(k, -1);
         ++n_contact_pairs_;
         p.stage[k] = stage_of(PairStage::breaking);
@@ -495,6 +504,14 @@ namespace dem
         p.yref[k] = p.r[k] * p.ny[k];
         lattice_add(k, 1);
         --n_contact_pairs_;
+        {
+          // joining the lattice, the sides take up the elements' volumetric part
+          const double pbar = (p.q_ij[k] * beta_a_[k] * e.p_side[p.i[k]] +
+                               p.q_ji[k] * beta_b_[k] * e.p_side[p.j[k]]) /
+                              (p.q_ij[k] + p.q_ji[k]);
+          p.s_ij[k] += pbar;
+          p.s_ji[k] += pbar;
+        }
         ++bonds.welds_completed;
         record(BondEvent::weld_completed, k, 0.0, 0.0);
       }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job on the built-in default scene (see README).
+# The main job on the built-in default scene (see README): the quick sliding scene
+# (parameters/slide_quick.prm), pure DEM, plane stress.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/setup.sh"
 cd "$here"
-exec build/apps/specimen_test --set "Output/Directory=output/default" parameters/specimen_tension.prm
+exec build/apps/coupled_slide --set "Output/Directory=output/default" parameters/slide_quick.prm

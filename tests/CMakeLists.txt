@@ -16,6 +16,12 @@ target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)
 gtest_discover_tests(dem_unit_tests DISCOVERY_TIMEOUT 60)
 
+# Snapshots (HDF5, no deal.II)
+add_executable(output_tests unit/test_snapshot.cc)
+target_link_libraries(output_tests PRIVATE fdc_output GTest::gtest_main)
+target_include_directories(output_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+gtest_discover_tests(output_tests DISCOVERY_TIMEOUT 60)
+
 # Scene tests: the apps on small parameter files (ctest).
 set(SCENE ${CMAKE_CURRENT_SOURCE_DIR}/scene)
 set(SPEC $<TARGET_FILE:specimen_test>)
@@ -53,6 +59,35 @@ add_test(NAME dt_above_bound_refused
   COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt
     "-DARGS=--set;DEM/Time step=1e-9;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_dt;${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm"
     -DEXPECT_FAIL=ON "-DEXPECT_MSG=stability bound" -P ${SCENE}/run_app_check.cmake)
+
+# Issue 4: coupled_slide on a small scene; bad input
+set(SLIDE $<TARGET_FILE:coupled_slide>)
+set(SLIDE_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=50e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
+add_test(NAME coupled_slide_small_run
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide
+    "-DARGS=${SLIDE_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_FILES=timeseries.csv;fragments.csv;summary.json;snapshots.xdmf;snapshot_0000.h5;snapshot_0001.h5;cof.png;zone_0001.png"
+    "-DEXPECT_JSON=\"lower_sm_m\": [0-9];\"mean_cof_first_third\";\"fragments\";\"energy_balance_error\";\"friction_coefficient\": 0.3"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME coupled_slide_deterministic
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} "-DARGS=${SLIDE_SMALL};--set;Output/Picture=false"
+    -DPRM=${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_slide_det
+    -DFILE=timeseries.csv -P ${SCENE}/deterministic_app.cmake)
+function(fdc_bad_slide name msg)
+  add_test(NAME bad_slide_${name}
+    COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_slide_${name}
+      "-DARGS=${ARGN};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_slide_${name};${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+      -DEXPECT_FAIL=ON "-DEXPECT_MSG=${msg}" -P ${SCENE}/run_app_check.cmake)
+endfunction()
+fdc_bad_slide(rmax "Scene/Asperity height" "--set;Scene/Asperity height=25e-6")
+fdc_bad_slide(pressure "Loading/Pressure" "--set;Loading/Pressure=0")
+fdc_bad_slide(speed "Loading/Sliding speed" "--set;Loading/Sliding speed=-5")
+fdc_bad_slide(distance "Run/Max steps" "--set;Run/Max steps=1000")
+fdc_bad_slide(coupled "Model/Model = coupled" "--set;Model/Model=coupled")
+add_test(NAME bad_slide_unwritable_output
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=/dev/null/fdc
+    "-DARGS=--set;Output/Directory=/dev/null/fdc;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    -DEXPECT_FAIL=ON "-DEXPECT_MSG=/dev/null/fdc" -P ${SCENE}/run_app_check.cmake)
 
 # Benchmarks (not tests): tests/bench
 add_subdirectory(bench)
