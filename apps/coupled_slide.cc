@@ -197,7 +197,9 @@ int main(int argc, char **argv)
         ts << timeseries_row(run.rows.back());
         fragment_rows(fr, out_index, run.distance(), a);
       }
-      while (next_snap < snaps.size() && run.distance() >= snaps[next_snap] - 1e-12)
+      const bool at_end = run.done();
+      while (next_snap < snaps.size() &&
+             (run.distance() >= snaps[next_snap] - 0.25 * sp.out.output_interval || at_end))
       {
         snapshot(a);
         ++next_snap;
