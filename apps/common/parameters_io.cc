@@ -1,5 +1,7 @@
 #include "apps/common/parameters_io.h"
 
+#include "apps/common/parameter_helpers.h"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -11,6 +13,10 @@ namespace app
 {
   using dealii::ParameterHandler;
   namespace Patterns = dealii::Patterns;
+
+  using detail::fail;
+  using detail::num;
+  using detail::positive;
 
   namespace
   {
@@ -31,40 +37,6 @@ namespace app
     private:
       ParameterHandler &prm_;
     };
-
-    /// Shortest decimal text that reads back as exactly v (7800, 1.18e+11, 0.295):
-    /// the defaults shown by --print-parameters are the struct defaults.
-    std::string num(double v)
-    {
-      char buf[64];
-      const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-      return std::string(buf, r.ptr);
-    }
-
-    std::string num(unsigned int v)
-    {
-      return std::to_string(v);
-    }
-
-    [[noreturn]] void fail(const std::string &msg)
-    {
-      throw std::invalid_argument(msg);
-    }
-
-    /// Strict bounds that a closed Patterns::Double range cannot express.
-    double positive(ParameterHandler &prm, const std::string &section, const std::string &name,
-                    const std::string &unit)
-    {
-      const double v = prm.get_double(name);
-      if (!(v > 0.0))
-      {
-        std::ostringstream os;
-        os << section << "/" << name << " = " << prm.get(name) << (unit.empty() ? "" : " ") << unit
-           << " is invalid: it must be > 0";
-        fail(os.str());
-      }
-      return v;
-    }
 
     unsigned int get_unsigned(ParameterHandler &prm, const std::string &name)
     {

@@ -1,5 +1,7 @@
 #include "apps/common/slide_parameters.h"
 
+#include "apps/common/parameter_helpers.h"
+
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
@@ -9,28 +11,9 @@ namespace app
   using dealii::ParameterHandler;
   namespace Patterns = dealii::Patterns;
 
-  namespace
-  {
-    std::string num(double v)
-    {
-      std::ostringstream os;
-      os.precision(17);
-      os << v;
-      return os.str();
-    }
-
-    [[noreturn]] void fail(const std::string &m) { throw std::invalid_argument(m); }
-
-    double positive(ParameterHandler &prm, const std::string &sub, const std::string &name,
-                    const std::string &unit)
-    {
-      const double v = prm.get_double(name);
-      if (!(v > 0.0))
-        fail(sub + "/" + name + " = " + prm.get(name) + (unit.empty() ? "" : " " + unit) +
-             " is invalid: it must be > 0");
-      return v;
-    }
-  } // namespace
+  using detail::fail;
+  using detail::num;
+  using detail::positive;
 
   void declare_slide(ParameterHandler &prm)
   {
