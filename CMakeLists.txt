@@ -34,7 +34,7 @@ add_compile_options($<$<CONFIG:Release>:-O3> $<$<CONFIG:Release>:-DNDEBUG>)
 # --- the DEM core: no deal.II headers, builds in seconds -----------------------
 add_subdirectory(dem)
 # --- snapshots (HDF5, no deal.II) ----------------------------------------------
-add_subdirectory(output)
+add_subdirectory(io)
 # --- deal.II modules and apps ---------------------------------------------------
 add_subdirectory(apps)
 

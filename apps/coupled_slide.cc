@@ -11,7 +11,7 @@
 #include "dem/io_util.h"
 #include "dem/json.h"
 #include "dem/slide.h"
-#include "output/snapshot.h"
+#include "io/snapshot.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>

@@ -1,6 +1,6 @@
 // HDF5 snapshots read back exactly what was written (issue 4).
 #include "dem/slide.h"
-#include "output/snapshot.h"
+#include "io/snapshot.h"
 #include "lattice_helpers.h"
 
 #include <gtest/gtest.h>

@@ -1,0 +1,6 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FDC_HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
+add_library(fdc_output STATIC snapshot.cc)
+target_include_directories(fdc_output PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdc_output PUBLIC dem PkgConfig::FDC_HDF5)
+target_compile_options(fdc_output PRIVATE ${FDC_WARNINGS})
