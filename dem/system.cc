@@ -389,6 +389,21 @@ namespace dem
     const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
     double mg[3];
     solve3(M, g, det, mg);
+    // a fit whose weights leave [0, 4] is too ill-conditioned to carry the D terms
+    // (three nearly collinear links gave weights that put 1e15 Pa into the sides of
+    // a debris element when a pair left the lattice): the pair-based closure then
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (!in_lattice(p.stage[pk]))
+        continue;
+      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
+      const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
+      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
+      const double beta = dl / (first ? pw_a_[pk] : pw_b_[pk]);
+      if (!(beta >= 0.0 && beta <= 4.0))
+        return false;
+    }
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
