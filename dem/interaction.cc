@@ -305,15 +305,22 @@ namespace dem
       // 1e14 Pa in tension while its pairs were 10-13 % overlapped
       dwa = correct_side(a, nx, ny, sa, ta, false);
       dwb = correct_side(b, nx, ny, sb, tb, false);
-      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
-      const double ds = sa - sb, dt = ta - tb;
       // backward-Euler dissipation, as for linked pairs (System::correction_force_pass)
       const bool be = prm.plane_state == PlaneState::plane_strain;
+      // the mismatch the next split removes, weighted as the pair stores energy: a
+      // partial pair keeps k of its bonded shear (and of its tension); with full
+      // weights the uncapped bonded shear of welding pairs booked up to 10 times the
+      // work of an output interval of a sliding run as dissipation
+      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+      const double ds = sa - sb, dt = ta - tb;
+      const bool partial = stage != stage_of(PairStage::unlinked);
+      const double kk = partial ? p.k_link[k] : 1.0;
+      const double kn = partial && sa + sb > 0.0 ? kk : 1.0;
       energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) -
                         (be ? pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
                                           pb0 - pb1, 0.0)
                             : 0.0) +
-                        aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
+                        aa * ab / (aa + ab) * (kn * ds * ds + kk * dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;
     }
