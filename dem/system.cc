@@ -383,15 +383,17 @@ namespace dem
     if (!(detc > 0))
       return false;
     lnj = 0.5 * std::log(detc);
-    // per-side weights of the D terms: beta_j = (d lnJ / d ln r_j) / w_j, so that the
-    // volumetric pair forces are the gradient of a function of lnJ (1 for the full
-    // reference hexagon)
     const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
     double mg[3];
     solve3(M, g, det, mg);
-    // a fit whose weights leave [0, 4] is too ill-conditioned to carry the D terms
-    // (three nearly collinear links gave weights that put 1e15 Pa into the sides of
-    // a debris element when a pair left the lattice): the pair-based closure then
+    // per-side weights beta_j = (d lnJ / d ln r_j) / w_j of the D terms, so that the
+    // volumetric pair forces are the gradient of a function of lnJ (1 for the full
+    // reference hexagon). A fit whose weights leave [0, 4] is too ill-conditioned to
+    // carry the D terms (three nearly collinear links gave weights that put 1e15 Pa
+    // into the sides of a debris element when a pair left the lattice): the
+    // pair-based closure then.
+    double betas[32];
+    std::size_t nb = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
@@ -401,19 +403,18 @@ namespace dem
       const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
       const bool first = static_cast<std::size_t>(p.i[pk]) == k;
       const double beta = dl / (first ? pw_a_[pk] : pw_b_[pk]);
-      if (!(beta >= 0.0 && beta <= 4.0))
+      if (!(beta >= 0.0 && beta <= 4.0) || nb == 32)
         return false;
+      betas[nb++] = beta;
     }
+    nb = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
       if (!in_lattice(p.stage[pk]))
         continue;
-      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
-      const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
       const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      const double w = first ? pw_a_[pk] : pw_b_[pk];
-      const double beta = dl / w;
+      const double beta = betas[nb++];
       double &slot = (first ? beta_a_ : beta_b_)[pk];
       if (fresh_metric_[k])
       {

@@ -99,5 +99,7 @@ set_tests_properties(print_parameters_prm PROPERTIES
 add_test(NAME print_parameters_json COMMAND ${SPEC} --print-parameters=json)
 set_tests_properties(print_parameters_json PROPERTIES PASS_REGULAR_EXPRESSION "pattern_description")
 add_test(NAME specimen_test_deterministic
-  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DPRM=${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm
-    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_det -P ${SCENE}/deterministic.cmake)
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC}
+    "-DARGS=--set;Specimen/Width elements=10;--set;Specimen/Height rows=20;--set;Specimen/Final strain=0.01;--set;Output/Picture=false"
+    -DPRM=${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_det -DFILE=stress_strain.csv -P ${SCENE}/deterministic_app.cmake)
