@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace
@@ -76,8 +77,8 @@ namespace
     }
   }
 
-  /// The directory of this executable's source tree scripts (for the pictures).
-  std::string pictures_script(const char *argv0)
+  /// The picture script: $FDC_SCRIPTS/slide_pictures.py, else the source tree's.
+  std::string pictures_script()
   {
     const char *env = std::getenv("FDC_SCRIPTS");
     if (env)
@@ -96,7 +97,7 @@ int main(int argc, char **argv)
     app::declare_slide(prm);
     app::declare_output(prm);
   };
-  const std::string script = pictures_script(argv[0]);
+  const std::string script = pictures_script();
   auto run = [&](dealii::ParameterHandler &prm) -> int
   {
     // everything is parsed and checked before anything is written
@@ -114,14 +115,12 @@ int main(int argc, char **argv)
 
     dealii::TimerOutput timer(std::cout, dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
-    dem::SlideRun *runp = nullptr;
     std::unique_ptr<dem::SlideRun> holder;
     {
       dealii::TimerOutput::Scope t(timer, "scene");
       holder = std::make_unique<dem::SlideRun>(mat, dem_prm, sp.scene, sp.run);
-      runp = holder.get();
     }
-    dem::SlideRun &run = *runp;
+    dem::SlideRun &run = *holder;
     const double dt = run.sys.dt();
     const double steps_needed = run.end_time() / dt;
     if (steps_needed > static_cast<double>(sp.max_steps))
@@ -189,19 +188,17 @@ int main(int argc, char **argv)
     double wall_at_print = 0.0;
     while (true)
     {
-      dem::BodyAnalysis a;
       {
         dealii::TimerOutput::Scope t(timer, "observers");
         run.observe();
-        a = run.analysis();
         ts << timeseries_row(run.rows.back());
-        fragment_rows(fr, out_index, run.distance(), a);
+        fragment_rows(fr, out_index, run.distance(), run.last_analysis());
       }
       const bool at_end = run.done();
       while (next_snap < snaps.size() &&
              (run.distance() >= snaps[next_snap] - 0.25 * sp.out.output_interval || at_end))
       {
-        snapshot(a);
+        snapshot(run.last_analysis());
         ++next_snap;
       }
       const double wall =
@@ -253,7 +250,7 @@ int main(int argc, char **argv)
         const int k = std::min(2, static_cast<int>(3.0 * r.distance / sp.run.sliding_distance));
         thirds[k] += r.cof, ++nthird[k];
       }
-    const dem::BodyAnalysis fin = run.analysis();
+    const dem::BodyAnalysis &fin = run.last_analysis(); // the state at the last output
     std::size_t max_el = 0;
     double sum_el = 0, sum_d = 0;
     for (const auto &f : fin.fragments)

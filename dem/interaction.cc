@@ -263,15 +263,11 @@ namespace dem
       if (welding)
         effective_sides(p.k_link[k], tf, sa, sb, ta, tb);
       const double nx = p.nx[k], ny = p.ny[k], wa = pw_a_[k], wb = pw_b_[k];
-      const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
-      const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
-      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax,
-          acc_[a].syy += wa * ny * ay;
-      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx,
-          acc_[b].syy += wb * ny * by;
+      acc_[a].add_traction(wa, nx, ny, sa, ta);
+      acc_[b].add_traction(wb, nx, ny, sb, tb);
+      acc_[a].add_fabric(wa, nx, ny);
+      acc_[b].add_fabric(wb, nx, ny);
       const double nn_xx = nx * nx, nn_xy = nx * ny, nn_yy = ny * ny;
-      acc_[a].fxx += wa * nn_xx, acc_[a].fxy += wa * nn_xy, acc_[a].fyy += wa * nn_yy;
-      acc_[b].fxx += wb * nn_xx, acc_[b].fxy += wb * nn_xy, acc_[b].fyy += wb * nn_yy;
       cgxx_[a] += wa * nn_xx, cgxy_[a] += wa * nn_xy, cgyy_[a] += wa * nn_yy;
       cgxx_[b] += wb * nn_xx, cgxy_[b] += wb * nn_xy, cgyy_[b] += wb * nn_yy;
     }

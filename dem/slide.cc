@@ -61,7 +61,8 @@ namespace dem
     for (std::size_t k = rows.size() + 1 - w; k < rows.size(); ++k)
       sum += rows[k].cof;
     r.cof_mean = sum / static_cast<double>(w);
-    const BodyAnalysis a = analysis();
+    last_ = analysis();
+    const BodyAnalysis &a = last_;
     r.fragments = a.fragments.size();
     double el = 0;
     for (const FragmentInfo &f : a.fragments)

@@ -52,12 +52,15 @@ namespace dem
     bool done() const { return sys.time >= t_end_ - 0.5 * sys.dt(); }
     /// Steps to the next output time (the last one ends at end_time()).
     void step_to_next_output();
-    /// Evaluates the observers now and appends a row (fragments analysed).
+    /// Evaluates the observers now and appends a row (fragments analysed; the
+    /// analysis is kept: last_analysis()).
     const SlideRow &observe();
+    const BodyAnalysis &last_analysis() const { return last_; }
     /// The body and fragment analysis of the current state.
     BodyAnalysis analysis() const;
 
   private:
     double distance_ = 0.0, t_end_ = 0.0, dt_out_ = 0.0, next_out_ = 0.0;
+    BodyAnalysis last_;
   };
 } // namespace dem

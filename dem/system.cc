@@ -327,17 +327,12 @@ namespace dem
           const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
           double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
           double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
-          const double ax = s1 * nxn - t1 * nyn, ay = s1 * nyn + t1 * nxn;
-          const double bx = s2 * nxn - t2 * nyn, by = s2 * nyn + t2 * nxn;
-          acc_[a].sxx += wa * nxn * ax, acc_[a].sxy += wa * nxn * ay, acc_[a].syx += wa * nyn * ax,
-              acc_[a].syy += wa * nyn * ay;
-          acc_[b].sxx += wb * nxn * bx, acc_[b].sxy += wb * nxn * by, acc_[b].syx += wb * nyn * bx,
-              acc_[b].syy += wb * nyn * by;
+          acc_[a].add_traction(wa, nxn, nyn, s1, t1);
+          acc_[b].add_traction(wb, nxn, nyn, s2, t2);
         }
         dg0_[k] = dg_a;
-        const double nn_xx = nxn * nxn, nn_xy = nxn * nyn, nn_yy = nyn * nyn;
-        acc_[a].fxx += wa * nn_xx, acc_[a].fxy += wa * nn_xy, acc_[a].fyy += wa * nn_yy;
-        acc_[b].fxx += wb * nn_xx, acc_[b].fxy += wb * nn_xy, acc_[b].fyy += wb * nn_yy;
+        acc_[a].add_fabric(wa, nxn, nyn);
+        acc_[b].add_fabric(wb, nxn, nyn);
       }
       acc_[a].a += wa * eps;
       acc_[b].a += wb * eps;
@@ -605,13 +600,8 @@ namespace dem
       p.q_ji[k] = q0b + qb * de_b;
       const double nx = p.nx[k], ny = p.ny[k];
       const double wa = pw_a_[k], wb = pw_b_[k];
-      // n (x) T with T = sigma n + tau t, t = (-ny, nx); the j side gives the same form
-      const double ax = sa * nx - ta * ny, ay = sa * ny + ta * nx;
-      const double bx = sb * nx - tb * ny, by = sb * ny + tb * nx;
-      acc_[a].sxx += wa * nx * ax, acc_[a].sxy += wa * nx * ay, acc_[a].syx += wa * ny * ax,
-          acc_[a].syy += wa * ny * ay;
-      acc_[b].sxx += wb * nx * bx, acc_[b].sxy += wb * nx * by, acc_[b].syx += wb * ny * bx,
-          acc_[b].syy += wb * ny * by;
+      acc_[a].add_traction(wa, nx, ny, sa, ta); // the j side gives the same form
+      acc_[b].add_traction(wb, nx, ny, sb, tb);
     }
   }
 

@@ -210,6 +210,17 @@ namespace dem
       double a = 0, fxx = 0, fxy = 0, fyy = 0;   // pair-based trace A, current fabric F
       double bxx = 0, bxy = 0, byx = 0, byy = 0; // sum x (x) X (least squares)
       double sxx = 0, sxy = 0, syx = 0, syy = 0; // Eq. 1 tensor S (trial, then final)
+      /// w n (x) T of one side, T = sigma n + tau t, t = (-ny, nx) (Eq. 1)
+      void add_traction(double w, double nx, double ny, double sig, double tau)
+      {
+        const double tx = sig * nx - tau * ny, ty = sig * ny + tau * nx;
+        sxx += w * nx * tx, sxy += w * nx * ty, syx += w * ny * tx, syy += w * ny * ty;
+      }
+      /// w n (x) n of one side (current fabric F)
+      void add_fabric(double w, double nx, double ny)
+      {
+        fxx += w * (nx * nx), fxy += w * (nx * ny), fyy += w * (ny * ny);
+      }
     };
     std::vector<ElementAccumulators> acc_;
     Vec fab_f_, rxx_, rxy_, ryy_;

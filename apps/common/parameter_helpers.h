@@ -21,6 +21,24 @@ namespace app::detail
 
   inline std::string num(unsigned int v) { return std::to_string(v); }
 
+  /// Enters a subsection and leaves it again on scope exit (also on throw), so
+  /// that a failed parse does not leave the handler inside the subsection.
+  class Subsection
+  {
+  public:
+    Subsection(dealii::ParameterHandler &prm, const std::string &name)
+        : prm_(prm)
+    {
+      prm_.enter_subsection(name);
+    }
+    ~Subsection() { prm_.leave_subsection(); }
+    Subsection(const Subsection &) = delete;
+    Subsection &operator=(const Subsection &) = delete;
+
+  private:
+    dealii::ParameterHandler &prm_;
+  };
+
   [[noreturn]] inline void fail(const std::string &msg) { throw std::invalid_argument(msg); }
 
   /// A strictly positive double entry (a closed Patterns::Double range cannot say

@@ -17,27 +17,10 @@ namespace app
   using detail::fail;
   using detail::num;
   using detail::positive;
+  using detail::Subsection;
 
   namespace
   {
-    /// Enters a subsection and leaves it again on scope exit (also on throw), so
-    /// that a failed parse does not leave the handler inside the subsection.
-    class Subsection
-    {
-    public:
-      Subsection(ParameterHandler &prm, const std::string &name)
-          : prm_(prm)
-      {
-        prm_.enter_subsection(name);
-      }
-      ~Subsection() { prm_.leave_subsection(); }
-      Subsection(const Subsection &) = delete;
-      Subsection &operator=(const Subsection &) = delete;
-
-    private:
-      ParameterHandler &prm_;
-    };
-
     unsigned int get_unsigned(ParameterHandler &prm, const std::string &name)
     {
       // The Integer patterns have lower bounds >= 1, so the value is positive.

@@ -14,103 +14,113 @@ namespace app
   using detail::fail;
   using detail::num;
   using detail::positive;
+  using detail::Subsection;
 
   void declare_slide(ParameterHandler &prm)
   {
     const dem::SlideSceneParameters s;
     const dem::SlideRunParameters r;
-    prm.enter_subsection("Model");
-    prm.declare_entry("Model", "pure DEM", Patterns::Selection("pure DEM|coupled"),
-                      "pure DEM: both blocks are discrete elements (this version). coupled: "
-                      "DEM near-surface layers on deal.II bulk blocks through an overlap zone "
-                      "(needs the FE bulk and the handshake zone, not in this version).");
-    prm.leave_subsection();
-    prm.enter_subsection("Scene");
-    prm.declare_entry("Length", num(s.length), Patterns::Double(0),
-                      "Domain length along X (periodic) in m (> 0; rounded to whole elements).");
-    prm.declare_entry("Height", num(s.height), Patterns::Double(0),
-                      "Domain height along Y in m (> 0): both blocks.");
-    prm.declare_entry("Asperity spacing", num(s.sm), Patterns::Double(0),
-                      "Requested mean asperity spacing Sm of both surfaces in m (paper: "
-                      "23e-6); the generator reports the Sm it produced.");
-    prm.declare_entry("Asperity height", num(s.rmax), Patterns::Double(0),
-                      "Requested maximum asperity height Rmax in m (paper: 5e-6); it must leave "
-                      "each block at least 8 rows above its boundary rows.");
-    prm.declare_entry("Seed", "1", Patterns::Integer(0),
-                      "Random seed of the surfaces (lower: seed, upper: seed + 1).");
-    prm.declare_entry("Initial gap", num(s.gap), Patterns::Double(0, 100),
-                      "Closest initial distance of the two surfaces, in element sizes d.");
-    prm.declare_entry("Platen rows", "2", Patterns::Integer(1, 100),
-                      "Top rows of the upper block that form the rigid platen, count.");
-    prm.declare_entry("Base rows", "2", Patterns::Integer(1, 100),
-                      "Bottom rows of the lower block that move at the sliding speed, count.");
-    prm.leave_subsection();
-    prm.enter_subsection("Loading");
-    prm.declare_entry("Pressure", num(s.pressure), Patterns::Double(),
-                      "Normal pressure on the top of the upper block in Pa (> 0; paper: "
-                      "36e6 = 10 % sigma_y).");
-    prm.declare_entry("Pressure ramp", num(s.pressure_ramp), Patterns::Double(0),
-                      "Duration of the smooth pressure ramp in s (>= 0).");
-    prm.declare_entry("Sliding speed", num(s.speed), Patterns::Double(),
-                      "Speed of the base along X in m/s (> 0; paper: 5).");
-    prm.declare_entry("Speed ramp", num(s.speed_ramp), Patterns::Double(0),
-                      "Duration of the smooth speed ramp in s (>= 0); it starts when the "
-                      "pressure ramp ends.");
-    prm.leave_subsection();
-    prm.enter_subsection("Run");
-    prm.declare_entry("Sliding distance", num(r.sliding_distance), Patterns::Double(),
-                      "Slide of the base to run, in m (> 0; paper: up to 900e-6).");
-    prm.declare_entry("Max steps", "1000000000", Patterns::Integer(1),
-                      "Upper limit on time steps: a sliding distance that needs more is refused "
-                      "before the run starts (count).");
-    prm.leave_subsection();
-    prm.enter_subsection("Output");
-    prm.declare_entry("Output interval", num(1e-6), Patterns::Double(0),
-                      "Sliding distance between rows of timeseries.csv and fragments.csv in m "
-                      "(> 0).");
-    prm.declare_entry("Snapshots", "", Patterns::List(Patterns::Double(0)),
-                      "Sliding distances in m of the HDF5/XDMF snapshots and contact-zone "
-                      "pictures (comma-separated; empty: start and end only).");
-    prm.declare_entry("Fragment threshold", "0.5", Patterns::Double(0, 1),
-                      "k_link above which a pair joins two elements into one piece.");
-    prm.leave_subsection();
+    {
+      Subsection sub(prm, "Model");
+      prm.declare_entry("Model", "pure DEM", Patterns::Selection("pure DEM|coupled"),
+                        "pure DEM: both blocks are discrete elements (this version). coupled: "
+                        "DEM near-surface layers on deal.II bulk blocks through an overlap zone "
+                        "(needs the FE bulk and the handshake zone, not in this version).");
+    }
+    {
+      Subsection sub(prm, "Scene");
+      prm.declare_entry("Length", num(s.length), Patterns::Double(0),
+                        "Domain length along X (periodic) in m (> 0; rounded to whole elements).");
+      prm.declare_entry("Height", num(s.height), Patterns::Double(0),
+                        "Domain height along Y in m (> 0): both blocks.");
+      prm.declare_entry("Asperity spacing", num(s.sm), Patterns::Double(0),
+                        "Requested mean asperity spacing Sm of both surfaces in m (paper: "
+                        "23e-6); the generator reports the Sm it produced.");
+      prm.declare_entry("Asperity height", num(s.rmax), Patterns::Double(0),
+                        "Requested maximum asperity height Rmax in m (paper: 5e-6); it must leave "
+                        "each block at least 8 rows above its boundary rows.");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0),
+                        "Random seed of the surfaces (lower: seed, upper: seed + 1).");
+      prm.declare_entry("Initial gap", num(s.gap), Patterns::Double(0, 100),
+                        "Closest initial distance of the two surfaces, in element sizes d.");
+      prm.declare_entry("Platen rows", "2", Patterns::Integer(1, 100),
+                        "Top rows of the upper block that form the rigid platen, count.");
+      prm.declare_entry("Base rows", "2", Patterns::Integer(1, 100),
+                        "Bottom rows of the lower block that move at the sliding speed, count.");
+    }
+    {
+      Subsection sub(prm, "Loading");
+      prm.declare_entry("Pressure", num(s.pressure), Patterns::Double(),
+                        "Normal pressure on the top of the upper block in Pa (> 0; paper: "
+                        "36e6 = 10 % sigma_y).");
+      prm.declare_entry("Pressure ramp", num(s.pressure_ramp), Patterns::Double(0),
+                        "Duration of the smooth pressure ramp in s (>= 0).");
+      prm.declare_entry("Sliding speed", num(s.speed), Patterns::Double(),
+                        "Speed of the base along X in m/s (> 0; paper: 5).");
+      prm.declare_entry("Speed ramp", num(s.speed_ramp), Patterns::Double(0),
+                        "Duration of the smooth speed ramp in s (>= 0); it starts when the "
+                        "pressure ramp ends.");
+    }
+    {
+      Subsection sub(prm, "Run");
+      prm.declare_entry("Sliding distance", num(r.sliding_distance), Patterns::Double(),
+                        "Slide of the base to run, in m (> 0; paper: up to 900e-6).");
+      prm.declare_entry("Max steps", "1000000000", Patterns::Integer(1),
+                        "Upper limit on time steps: a sliding distance that needs more is refused "
+                        "before the run starts (count).");
+    }
+    {
+      Subsection sub(prm, "Output");
+      prm.declare_entry("Output interval", num(1e-6), Patterns::Double(0),
+                        "Sliding distance between rows of timeseries.csv and fragments.csv in m "
+                        "(> 0).");
+      prm.declare_entry("Snapshots", "", Patterns::List(Patterns::Double(0)),
+                        "Sliding distances in m of the HDF5/XDMF snapshots and contact-zone "
+                        "pictures (comma-separated; empty: start and end only).");
+      prm.declare_entry("Fragment threshold", "0.5", Patterns::Double(0, 1),
+                        "k_link above which a pair joins two elements into one piece.");
+    }
   }
 
   SlideParameters parse_slide(ParameterHandler &prm)
   {
     SlideParameters p;
-    prm.enter_subsection("Model");
-    p.model = prm.get("Model");
-    prm.leave_subsection();
+    {
+      Subsection sub(prm, "Model");
+      p.model = prm.get("Model");
+    }
     dem::SlideSceneParameters &s = p.scene;
-    prm.enter_subsection("Scene");
-    s.length = positive(prm, "Scene", "Length", "m");
-    s.height = positive(prm, "Scene", "Height", "m");
-    s.sm = positive(prm, "Scene", "Asperity spacing", "m");
-    s.rmax = positive(prm, "Scene", "Asperity height", "m");
-    s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-    s.gap = prm.get_double("Initial gap");
-    s.platen_rows = static_cast<unsigned int>(prm.get_integer("Platen rows"));
-    s.base_rows = static_cast<unsigned int>(prm.get_integer("Base rows"));
-    prm.leave_subsection();
-    prm.enter_subsection("Loading");
-    s.pressure = positive(prm, "Loading", "Pressure", "Pa");
-    s.pressure_ramp = prm.get_double("Pressure ramp");
-    s.speed = positive(prm, "Loading", "Sliding speed", "m/s");
-    s.speed_ramp = prm.get_double("Speed ramp");
-    prm.leave_subsection();
-    prm.enter_subsection("Run");
-    p.run.sliding_distance = positive(prm, "Run", "Sliding distance", "m");
-    p.max_steps = static_cast<unsigned long>(prm.get_integer("Max steps"));
-    prm.leave_subsection();
-    prm.enter_subsection("Output");
-    p.out.output_interval = positive(prm, "Output", "Output interval", "m");
-    for (const std::string &t :
-         dealii::Utilities::split_string_list(prm.get("Snapshots"), ','))
-      p.out.snapshots.push_back(dealii::Utilities::string_to_double(t));
-    std::sort(p.out.snapshots.begin(), p.out.snapshots.end());
-    p.out.fragment_threshold = prm.get_double("Fragment threshold");
-    prm.leave_subsection();
+    {
+      Subsection sub(prm, "Scene");
+      s.length = positive(prm, "Scene", "Length", "m");
+      s.height = positive(prm, "Scene", "Height", "m");
+      s.sm = positive(prm, "Scene", "Asperity spacing", "m");
+      s.rmax = positive(prm, "Scene", "Asperity height", "m");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.gap = prm.get_double("Initial gap");
+      s.platen_rows = static_cast<unsigned int>(prm.get_integer("Platen rows"));
+      s.base_rows = static_cast<unsigned int>(prm.get_integer("Base rows"));
+    }
+    {
+      Subsection sub(prm, "Loading");
+      s.pressure = positive(prm, "Loading", "Pressure", "Pa");
+      s.pressure_ramp = prm.get_double("Pressure ramp");
+      s.speed = positive(prm, "Loading", "Sliding speed", "m/s");
+      s.speed_ramp = prm.get_double("Speed ramp");
+    }
+    {
+      Subsection sub(prm, "Run");
+      p.run.sliding_distance = positive(prm, "Run", "Sliding distance", "m");
+      p.max_steps = static_cast<unsigned long>(prm.get_integer("Max steps"));
+    }
+    {
+      Subsection sub(prm, "Output");
+      p.out.output_interval = positive(prm, "Output", "Output interval", "m");
+      for (const std::string &t : dealii::Utilities::split_string_list(prm.get("Snapshots"), ','))
+        p.out.snapshots.push_back(dealii::Utilities::string_to_double(t));
+      std::sort(p.out.snapshots.begin(), p.out.snapshots.end());
+      p.out.fragment_threshold = prm.get_double("Fragment threshold");
+    }
     p.run.output_interval = p.out.output_interval;
     p.run.fragment_threshold = p.out.fragment_threshold;
     if (p.out.output_interval > p.run.sliding_distance)
@@ -119,8 +129,8 @@ namespace app
            num(p.run.sliding_distance) + " m");
     for (double d : p.out.snapshots)
       if (d > p.run.sliding_distance)
-        fail("Output/Snapshots: " + num(d) + " m lies beyond Run/Sliding distance = " +
-             num(p.run.sliding_distance) + " m");
+        fail("Output/Snapshots: " + num(d) +
+             " m lies beyond Run/Sliding distance = " + num(p.run.sliding_distance) + " m");
     return p;
   }
 } // namespace app
