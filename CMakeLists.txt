@@ -35,6 +35,8 @@ add_compile_options($<$<CONFIG:Release>:-O3> $<$<CONFIG:Release>:-DNDEBUG>)
 add_subdirectory(dem)
 # --- snapshots (HDF5, no deal.II) ----------------------------------------------
 add_subdirectory(io)
+# --- FEM bulk (deal.II) --------------------------------------------------------
+add_subdirectory(fem)
 # --- deal.II modules and apps ---------------------------------------------------
 add_subdirectory(apps)
 

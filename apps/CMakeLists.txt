@@ -10,7 +10,7 @@ add_library(app_common STATIC ${APP_COMMON_SOURCES})
 # dem provides the project root as its PUBLIC include directory, so that
 # "dem/parameters.h" and "apps/common/cli.h" both resolve.
 target_include_directories(app_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(app_common dem)
+target_link_libraries(app_common dem fem_material)
 target_compile_options(app_common PRIVATE ${FDC_WARNINGS})
 deal_ii_setup_target(app_common)
 
@@ -26,6 +26,7 @@ function(fdc_add_app name)
 endfunction()
 
 fdc_add_app(specimen_test specimen_test.cc)
+target_link_libraries(specimen_test fem)
 
 fdc_add_app(coupled_slide coupled_slide.cc)
 target_link_libraries(coupled_slide fdc_output)

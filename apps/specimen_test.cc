@@ -7,6 +7,10 @@
 //    press_shear.csv, summary.json (welded_fraction, welded_pairs, ...),
 //    press_shear.png.
 //
+//  - Specimen/Model = FEM: the tension / compression test on deal.II Q1 elements
+//    with J2 plasticity (fem/specimen_fe.h), serial or under mpirun; the same
+//    files and keys, "model": "FEM" in summary.json.
+//
 //   specimen_test [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
 #include "apps/common/cli.h"
 #include "apps/common/parameters_io.h"
@@ -14,6 +18,9 @@
 #include "dem/io_util.h"
 #include "dem/press_shear.h"
 #include "dem/specimen.h"
+#include "fem/specimen_fe.h"
+
+#include <deal.II/base/mpi.h>
 
 #include <chrono>
 #include <cmath>
@@ -101,10 +108,77 @@ namespace
     std::printf("  files: %s, %s/summary.json\n", csv.c_str(), out.directory.c_str());
     return 0;
   }
+  int fe_specimen(const dem::Material &mat, const dem::DEMParameters &dem_prm,
+                  const fem::FEMParameters &fp, const fem::FESpecimenParameters &fs,
+                  const dem::SpecimenParameters &sp, const app::OutputParameters &out)
+  {
+    const MPI_Comm comm = MPI_COMM_WORLD;
+    const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    const bool pe = fp.plane_state == dem::PlaneState::plane_strain;
+    const double cell = fs.cell_size > 0 ? fs.cell_size : 2 * dem_prm.element_size;
+    if (root)
+      std::printf("specimen_test: FEM specimen %.4g x %.4g um, cells %.3g um (growth %.3g), %s%s, "
+                  "%s to %.3g %% strain at %.3g 1/s, %u MPI rank(s)\n",
+                  sp.width_elements * dem_prm.element_size * 1e6,
+                  sp.height_rows * dem_prm.element_size * std::sqrt(3.0) / 2 * 1e6, cell * 1e6,
+                  fs.growth_ratio, pe ? "plane strain" : "plane stress",
+                  pe && fp.bbar ? " (B-bar)" : "",
+                  sp.mode == dem::LoadMode::compression ? "compression" : "tension",
+                  100 * sp.final_strain, sp.strain_rate,
+                  dealii::Utilities::MPI::n_mpi_processes(comm));
+    Progress progress;
+    const dem::SpecimenResult res = fem::run_fe_specimen(
+        comm, mat, dem_prm, fp, fs, sp,
+        [&](double f, const dem::SpecimenRow &r)
+        {
+          if (root)
+            progress(f,
+                     [&]
+                     {
+                       std::printf("strain %.4f  stress %8.2f MPa  eps_p %.4f", r.strain,
+                                   r.stress / 1e6, r.eps_p);
+                     });
+        });
+    if (!root)
+      return 0;
+    dem::make_directories(out.directory);
+    dem::write_file_atomic(out.directory + "/stress_strain.csv", dem::specimen_csv(res.rows));
+    dem::write_file_atomic(out.directory + "/summary.json",
+                           fem::fe_specimen_summary_json(res.summary, mat, dem_prm, fp, fs, sp,
+                                                         cell));
+    const auto &s = res.summary;
+    std::printf("\nsummary (interior cells; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g "
+                "MPa)\n",
+                mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
+                mat.hardening_modulus / 1e6);
+    if (pe)
+      std::printf("  plane-strain modulus %.4g GPa, in-plane Poisson ratio %.4f\n",
+                  s.plane_strain_modulus / 1e9, s.in_plane_poisson_ratio);
+    std::printf("  Young's modulus      %.4g GPa\n  Poisson ratio        %.4f\n"
+                "  yield stress (0.2 %%) %.4g MPa\n  hardening modulus    %.4g MPa\n"
+                "  energy balance error %.3g of the work\n"
+                "  %zu cells, %zu steps, %.2f s, %.3g cell-steps/s\n",
+                s.youngs_modulus / 1e9, s.poisson_ratio, s.yield_stress / 1e6,
+                s.hardening_modulus / 1e6, s.energy_balance_error, s.elements, s.steps, s.wall_s,
+                s.element_steps_per_s);
+    if (out.picture)
+    {
+      const std::string csv = out.directory + "/stress_strain.csv";
+      const std::string png = out.directory + "/stress_strain.png";
+      picture(app::plot_stress_strain(csv, png,
+                                      std::string("FEM specimen, ") +
+                                          (pe ? "plane strain" : "plane stress")),
+              png);
+    }
+    std::printf("  files: %s/stress_strain.csv, %s/summary.json\n", out.directory.c_str(),
+                out.directory.c_str());
+    return 0;
+  }
 } // namespace
 
 int main(int argc, char **argv)
 {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto declare = [](dealii::ParameterHandler &prm)
   {
     app::declare_material(prm);
@@ -112,6 +186,7 @@ int main(int argc, char **argv)
     app::declare_interaction(prm);
     app::declare_specimen(prm);
     app::declare_press_shear(prm);
+    app::declare_fem(prm);
     app::declare_output(prm);
   };
   auto run = [](dealii::ParameterHandler &prm) -> int
@@ -124,6 +199,22 @@ int main(int argc, char **argv)
     const dem::SpecimenParameters sp = app::parse_specimen(prm, test);
     const dem::PressShearParameters ps = app::parse_press_shear(prm);
     const app::OutputParameters out = app::parse_output(prm);
+    const app::SpecimenModel model = app::parse_specimen_model(prm);
+    fem::FEMParameters fp;
+    fem::FESpecimenParameters fs;
+    app::parse_fem(prm, fp, fs);
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (model == app::SpecimenModel::fem)
+    {
+      if (test == app::SpecimenTest::press_and_shear || test == app::SpecimenTest::tension_to_failure)
+        throw std::invalid_argument("Specimen/Model = FEM supports Load = tension or "
+                                    "compression only (the FE bulk has no contact or fracture)");
+      fp.plane_state = dem_prm.plane_state;
+      return fe_specimen(mat, dem_prm, fp, fs, sp, out);
+    }
+    if (ranks > 1)
+      throw std::invalid_argument("Specimen/Model = DEM runs on one MPI rank (got " +
+                                  std::to_string(ranks) + "); use Model = FEM under mpirun");
     if (test == app::SpecimenTest::press_and_shear)
       return press_and_shear(mat, dem_prm, ps, out);
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;

@@ -367,7 +367,8 @@ namespace dem
   {
     const bool pe = dem.plane_state == PlaneState::plane_strain;
     JsonObject j;
-    j.text("plane_state", pe ? "plane strain" : "plane stress")
+    j.text("model", "DEM")
+        .text("plane_state", pe ? "plane strain" : "plane stress")
         .text("load", sp.mode == LoadMode::compression
                           ? "compression"
                           : (sp.to_failure ? "tension to failure" : "tension"))

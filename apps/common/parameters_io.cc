@@ -285,6 +285,11 @@ namespace app
                       "Duration in s of the smooth start of the platen velocity (>= 0).");
     prm.declare_entry("Output points", num(d.output_points), Patterns::Integer(10, 1000000),
                       "Number of rows written to stress_strain.csv, count.");
+    prm.declare_entry("Model", "DEM", Patterns::Selection("DEM|FEM"),
+                      "DEM: the discrete-element specimen (all loads); FEM: the same "
+                      "specimen (width Width elements x d, height Height rows x d sqrt(3)/2) "
+                      "as deal.II Q1 elements with J2 plasticity (tension and compression; "
+                      "subsection FEM), also under mpirun.");
     prm.declare_entry("Grip rows", "2", Patterns::Integer(0, 100),
                       "Tension to failure: rows next to each platen whose pairs never break "
                       "(grips), count.");
@@ -317,6 +322,56 @@ namespace app
       p.notch_depth = static_cast<unsigned int>(prm.get_integer("Notch depth"));
     }
     return p;
+  }
+
+  SpecimenModel parse_specimen_model(ParameterHandler &prm)
+  {
+    Subsection s(prm, "Specimen");
+    return prm.get("Model") == "FEM" ? SpecimenModel::fem : SpecimenModel::dem;
+  }
+
+  // ---------------------------------------------------------------------- FEM
+  void declare_fem(ParameterHandler &prm)
+  {
+    const fem::FEMParameters d;
+    const fem::FESpecimenParameters ds;
+    Subsection s(prm, "FEM");
+    prm.declare_entry("Cell size", num(ds.cell_size), Patterns::Double(0),
+                      "Cell size in m at the fine face (and in X) (>= 0; 0 = 2 x DEM/Element "
+                      "size).");
+    prm.declare_entry("Growth ratio", num(ds.growth_ratio), Patterns::Double(1, 4),
+                      "Ratio of successive cell heights away from the fine face, "
+                      "dimensionless, 1 <= ratio <= 4 (1 = uniform).");
+    prm.declare_entry("Max cell size", num(ds.max_size), Patterns::Double(0),
+                      "Cap of the graded cell height in m (>= 0; 0 = 4 x Cell size); must "
+                      "not be below Cell size.");
+    prm.declare_entry("Time step factor", num(d.time_step_factor), Patterns::Double(0, 1),
+                      "dt as a fraction of the stability bound (smallest cell / P-wave "
+                      "speed), dimensionless, 0 < factor <= 1.");
+    prm.declare_entry("Time step", num(d.time_step), Patterns::Double(0),
+                      "Prescribed dt in s (>= 0; 0 = use Time step factor); refused above the "
+                      "stability bound.");
+    prm.declare_entry("Damping ratio", num(ds.damping_ratio), Patterns::Double(0, 10),
+                      "Stiffness-proportional (Rayleigh beta) damping as a fraction of critical for the lowest "
+                      "axial mode of the specimen, dimensionless, 0 <= ratio <= 10.");
+    prm.declare_entry("B-bar", d.bbar ? "true" : "false", Patterns::Bool(),
+                      "Mean dilatation (B-bar) in plane strain against volumetric locking in "
+                      "plastic flow (plane stress does not lock and ignores it).");
+  }
+
+  void parse_fem(ParameterHandler &prm, fem::FEMParameters &fp, fem::FESpecimenParameters &fs)
+  {
+    Subsection s(prm, "FEM");
+    fs.cell_size = prm.get_double("Cell size");
+    fs.growth_ratio = prm.get_double("Growth ratio");
+    fs.max_size = prm.get_double("Max cell size");
+    if (fs.max_size > 0 && fs.cell_size > 0 && fs.max_size < fs.cell_size)
+      fail("FEM/Max cell size = " + prm.get("Max cell size") +
+           " m is invalid: it must be >= FEM/Cell size (" + prm.get("Cell size") + " m) or 0");
+    fp.time_step_factor = positive(prm, "FEM", "Time step factor", "");
+    fp.time_step = prm.get_double("Time step");
+    fs.damping_ratio = prm.get_double("Damping ratio");
+    fp.bbar = prm.get_bool("B-bar");
   }
 
   // ---------------------------------------------------------- Press and shear

@@ -17,6 +17,7 @@
 #include "dem/parameters.h"
 #include "dem/press_shear.h"
 #include "dem/specimen.h"
+#include "fem/parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -63,6 +64,20 @@ namespace app
   /// Final strain, Strain rate, Ramp time, Output points, Grip rows, Notch depth.
   void declare_specimen(dealii::ParameterHandler &prm);
   dem::SpecimenParameters parse_specimen(dealii::ParameterHandler &prm, SpecimenTest &test);
+
+  /// Specimen/Model: which model specimen_test runs.
+  enum class SpecimenModel
+  {
+    dem,
+    fem
+  };
+  SpecimenModel parse_specimen_model(dealii::ParameterHandler &prm);
+
+  /// subsection FEM: Cell size, Growth ratio, Max cell size, Time step factor,
+  /// Time step, Damping ratio, B-bar (the FE specimen and, later, the bulk blocks).
+  void declare_fem(dealii::ParameterHandler &prm);
+  void parse_fem(dealii::ParameterHandler &prm, fem::FEMParameters &fp,
+                 fem::FESpecimenParameters &fs);
 
   /// subsection Press and shear: Width elements, Block rows, Pressure, Press time,
   /// Hold time, Shear speed, Speed ramp, Shear distance, Output points.
