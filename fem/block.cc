@@ -162,7 +162,10 @@ namespace fem
       if (cell->is_locally_owned())
         hmin = std::min(hmin, cell->minimum_vertex_distance());
     hmin = Utilities::MPI::min(hmin, comm_);
-    dt_bound_ = hmin / std::sqrt(j2_.p_wave_modulus() / mat_.density);
+    // Critical step of lumped Q1: 2 / w_max = h_min / c_p on rectangular cells
+    // (power iteration in FemStability: ratio 1.000); at exactly that step the
+    // energy grew 150-300x in 5000 steps, so the bound keeps a 10 % margin.
+    dt_bound_ = 0.9 * hmin / std::sqrt(j2_.p_wave_modulus() / mat_.density);
     if (fp_.stiffness_damping > 0)
     {
       // central differences with damping: dt <= 2/w (sqrt(1 + z^2) - z), z = beta w / 2,
@@ -459,7 +462,8 @@ namespace fem
       if (fp_.time_step > dt_bound_)
         throw std::invalid_argument("FEM/Time step = " + num(fp_.time_step) +
                                     " s is above the stability bound " + num(dt_bound_) +
-                                    " s (smallest cell / P-wave speed); use at most that");
+                                    " s (0.9 x smallest cell / P-wave speed, less with stiffness damping); "
+                                    "use at most that");
       dt_ = fp_.time_step;
     }
     else
@@ -765,9 +769,18 @@ namespace fem
   Energy Block::energy() const
   {
     Energy e;
+    // Kinetic energy of central differences: 1/2 v_{n-1/2} M v_{n+1/2}, with
+    // v_{n -/+ 1/2} = v_n -/+ dt/2 a_n. With 1/2 u K u it is exactly conserved by
+    // undamped linear elastic steps (the leapfrog energy identity); 1/2 v_n M v_n
+    // oscillates by ~(w dt)^2 / 4 of the energy of a mode w (0.7 % for the 20-cell
+    // mode of FemEnergy at dt = 0.5 x bound).
     const unsigned int n = u_.locally_owned_size();
     for (unsigned int i = 0; i < n; ++i)
-      e.kinetic += 0.5 * mass_.local_element(i) * v_.local_element(i) * v_.local_element(i);
+    {
+      const double m = mass_.local_element(i), v = v_.local_element(i);
+      const double a = prescribed_[i] ? 0.0 : force_.local_element(i) * inv_mass_.local_element(i);
+      e.kinetic += 0.5 * m * (v * v - 0.25 * dt_ * dt_ * a * a);
+    }
     for (std::size_t ci = 0; ci < cells_.size(); ++ci)
       for (unsigned int k = 0; k < 4; ++k)
         e.elastic += j2_.elastic_energy(stress_[4 * ci + k].data()) * cells_[ci].jxw[k];
@@ -827,6 +840,15 @@ namespace fem
     double m = 0;
     for (const auto &s : stress_)
       m = std::max(m, std::abs(s[2]));
+    return Utilities::MPI::max(m, comm_);
+  }
+
+  double Block::max_free_force() const
+  {
+    double m = 0;
+    for (unsigned int i = 0; i < force_.locally_owned_size(); ++i)
+      if (!prescribed_[i] && mass_.local_element(i) > 0)
+        m = std::max(m, std::abs(force_.local_element(i)));
     return Utilities::MPI::max(m, comm_);
   }
 

@@ -88,7 +88,7 @@ namespace fem
 
     double time() const { return time_; }
     double time_step() const { return dt_; }
-    /// min over cells of (smallest vertex distance) / c_p, reduced for the
+    /// 0.9 x min over cells of (smallest vertex distance) / c_p, reduced for the
     /// stiffness damping (FEMParameters::stiffness_damping).
     double stable_time_step() const { return dt_bound_; }
     /// Largest eigenfrequency of M^-1 K (elastic, power iteration; tests).
@@ -103,6 +103,11 @@ namespace fem
     /// Largest |sigma_zz| over the quadrature points (plane stress check).
     double max_abs_szz() const;
     bool any_plastic() const;
+    /// Largest |net force| (f_ext - f_int - damping) on a dof that is neither
+    /// prescribed nor a periodic slave: the out-of-balance force, N/m.
+    double max_free_force() const;
+    /// Stresses {xx, yy, zz, xy} at the quadrature points of this rank's cells.
+    const std::vector<std::array<double, 4>> &point_stresses() const { return stress_; }
 
     /// VTU + PVTU of u, v (nodal) and stress, eps_p (cells), numbered `index`.
     std::string write_output(const std::string &directory, unsigned int index) const;

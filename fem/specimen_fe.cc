@@ -20,7 +20,8 @@ namespace fem
   run_fe_specimen(MPI_Comm comm, const dem::Material &mat, const dem::DEMParameters &dem,
                   const FEMParameters &fp, const FESpecimenParameters &fs,
                   const dem::SpecimenParameters &sp,
-                  const std::function<void(double, const dem::SpecimenRow &)> &progress)
+                  const std::function<void(double, const dem::SpecimenRow &)> &progress,
+                  double *max_abs_szz)
   {
     if (sp.to_failure)
       throw std::invalid_argument("Specimen/Load = tension to failure needs Model = DEM "
@@ -69,6 +70,8 @@ namespace fem
     { return std::abs(p[1] - 0.5 * height) <= 0.5 * mp.max_size + 1e-12; };
 
     dem::SpecimenResult res;
+    if (max_abs_szz)
+      *max_abs_szz = 0;
     auto record = [&]()
     {
       const Averages a = block.average(interior);
@@ -101,6 +104,8 @@ namespace fem
                                      : v_top * (t - 0.5 * ramp);
         r.platen_strain = sign * disp / height;
       }
+      if (max_abs_szz)
+        *max_abs_szz = std::max(*max_abs_szz, block.max_abs_szz());
       const Energy e = block.energy();
       r.energy.kinetic = e.kinetic * d, r.energy.elastic = e.elastic * d;
       r.energy.plastic = e.plastic * d, r.energy.damping = e.damping * d;

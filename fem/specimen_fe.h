@@ -18,11 +18,14 @@
 
 namespace fem
 {
+  /// Runs the test (collective on comm). max_abs_szz (if given) receives the
+  /// largest |sigma_zz| over all quadrature points and output rows.
   dem::SpecimenResult
   run_fe_specimen(MPI_Comm comm, const dem::Material &mat, const dem::DEMParameters &dem,
                   const FEMParameters &fp, const FESpecimenParameters &fs,
                   const dem::SpecimenParameters &sp,
-                  const std::function<void(double, const dem::SpecimenRow &)> &progress = {});
+                  const std::function<void(double, const dem::SpecimenRow &)> &progress = {},
+                  double *max_abs_szz = nullptr);
 
   std::string fe_specimen_summary_json(const dem::SpecimenSummary &s, const dem::Material &mat,
                                        const dem::DEMParameters &dem, const FEMParameters &fp,

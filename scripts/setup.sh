@@ -5,7 +5,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 pkgs=(g++ cmake ninja-build ccache pkg-config
       libdeal.ii-dev libeigen3-dev libhdf5-openmpi-dev
-      libgtest-dev libbenchmark-dev gnuplot-nox
+      libgtest-dev libbenchmark-dev gnuplot-nox openmpi-bin
       python3-matplotlib python3-h5py python3-numpy)
 missing=()
 for p in "${pkgs[@]}"; do

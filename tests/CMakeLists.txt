@@ -103,3 +103,50 @@ add_test(NAME specimen_test_deterministic
     "-DARGS=--set;Specimen/Width elements=10;--set;Specimen/Height rows=20;--set;Specimen/Final strain=0.01;--set;Output/Picture=false"
     -DPRM=${CMAKE_SOURCE_DIR}/parameters/specimen_tension.prm
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_det -DFILE=stress_strain.csv -P ${SCENE}/deterministic_app.cmake)
+
+# Issue 5: the deal.II bulk (fem/); physics tests in Release (deal.II is ~50x
+# slower in Debug).
+add_executable(fem_tests fem/fem_main.cc fem/test_patch.cc fem/test_tension_fe.cc
+  fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc)
+target_link_libraries(fem_tests fem dem GTest::gtest)
+target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+deal_ii_setup_target(fem_tests)
+gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 120)
+
+# Issue 5, test 5: the same problems on 2 MPI ranks and on one.
+add_executable(fem_mpi_tests fem/fem_main.cc fem/test_mpi.cc)
+target_link_libraries(fem_mpi_tests fem dem GTest::gtest)
+target_include_directories(fem_mpi_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+deal_ii_setup_target(fem_mpi_tests)
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
+add_test(NAME fem_mpi_two_ranks
+  COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:fem_mpi_tests>)
+set_tests_properties(fem_mpi_two_ranks PROPERTIES ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# Issue 5: specimen_test with Model = FEM, serial and under mpirun; bad input
+set(FEM_PRM ${CMAKE_SOURCE_DIR}/parameters/specimen_fem.prm)
+set(FEM_SMALL "--set;Specimen/Width elements=16;--set;Specimen/Height rows=32;--set;Specimen/Final strain=0.01")
+add_test(NAME specimen_test_fem_small_run
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_fem
+    "-DARGS=${FEM_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_fem;${FEM_PRM}"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json"
+    "-DEXPECT_JSON=\"model\": \"FEM\";\"youngs_modulus_Pa\": 1\\.1[78];\"yield_stress_Pa\": 3[56]"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME specimen_test_fem_mpirun
+  COMMAND ${CMAKE_COMMAND} "-DAPP=${MPIEXEC_PROGRAM};--allow-run-as-root;--oversubscribe;-np;2;${SPEC}"
+    -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_fem_mpi
+    "-DARGS=${FEM_SMALL};--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_fem_mpi;${FEM_PRM}"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json"
+    "-DEXPECT_JSON=\"model\": \"FEM\";\"youngs_modulus_Pa\": 1\\.1[78]"
+    -P ${SCENE}/run_app_check.cmake)
+function(fdc_bad_fem name msg)
+  add_test(NAME bad_fem_${name}
+    COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_fem_${name}
+      "-DARGS=${ARGN};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_fem_${name};${FEM_PRM}"
+      -DEXPECT_FAIL=ON "-DEXPECT_MSG=${msg}" -P ${SCENE}/run_app_check.cmake)
+endfunction()
+fdc_bad_fem(negative_size "FEM/Cell size" "--set;FEM/Cell size=-1e-6")
+fdc_bad_fem(growth_ratio "FEM/Growth ratio" "--set;FEM/Growth ratio=0.5")
+fdc_bad_fem(dt_above_bound "stability bound" "--set;FEM/Time step=1e-8")
+fdc_bad_fem(max_below_face "FEM/Max cell size" "--set;FEM/Max cell size=1e-6")
+fdc_bad_fem(failure_load "Model = FEM supports" "--set;Specimen/Load=tension to failure")
