@@ -2,6 +2,9 @@
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/distributed/cell_data_transfer.h>
+#include <deal.II/distributed/cell_data_transfer.templates.h> // instantiated here for the packed history
+#include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
@@ -107,6 +110,7 @@ namespace fem
     for (unsigned int i = 0; i < 8; ++i)
       comp_[i] = fe_.system_to_component_index(i).first;
     make_mesh();
+    dof_.reinit(tria_);
     setup_dofs();
     compute_cells();
   }
@@ -177,7 +181,6 @@ namespace fem
 
   void Block::setup_dofs()
   {
-    dof_.reinit(tria_);
     dof_.distribute_dofs(fe_);
     const IndexSet &owned = dof_.locally_owned_dofs();
     IndexSet relevant;
@@ -289,7 +292,7 @@ namespace fem
   {
     if (initialized_)
       throw std::logic_error("fem::Block: boundary conditions must come before initialize()");
-    VelocityBC bc{boundary_dofs(b, static_cast<int>(component)), std::move(v)};
+    VelocityBC bc{b, component, boundary_dofs(b, static_cast<int>(component)), std::move(v)};
     for (unsigned int i : bc.dofs)
       prescribed_[i] = 1;
     vbcs_.push_back(std::move(bc));
@@ -327,9 +330,10 @@ namespace fem
                              std::function<double(double)> scale)
   {
     Load l;
+    l.boundary = b;
+    l.traction = [t0](const Tensor<1, 2> &) { return t0; };
     l.f.reinit(u_);
-    assemble_boundary(
-        b, [&](const Tensor<1, 2> &) { return t0; }, l.f);
+    assemble_boundary(b, l.traction, l.f);
     l.scale = std::move(scale);
     loads_.push_back(std::move(l));
   }
@@ -337,9 +341,10 @@ namespace fem
   void Block::apply_pressure(types::boundary_id b, std::function<double(double)> p)
   {
     Load l;
+    l.boundary = b;
+    l.traction = [](const Tensor<1, 2> &n) { return -n; };
     l.f.reinit(u_);
-    assemble_boundary(
-        b, [](const Tensor<1, 2> &n) { return -n; }, l.f);
+    assemble_boundary(b, l.traction, l.f);
     l.scale = std::move(p);
     loads_.push_back(std::move(l));
   }
@@ -431,32 +436,140 @@ namespace fem
     out.compress(VectorOperation::add);
   }
 
+  void Block::assemble_mass()
+  {
+    // lumped mass: Gauss-Lobatto points at the vertices make it diagonal
+    const QGaussLobatto<2> q(2);
+    FEValues<2> fv(mapping_, fe_, q, update_values | update_JxW_values);
+    mass_ = 0;
+    const auto &part = *u_.get_partitioner();
+    std::vector<types::global_dof_index> g(8);
+    for (const auto &cell : dof_.active_cell_iterators())
+      if (cell->is_locally_owned())
+      {
+        fv.reinit(cell);
+        cell->get_dof_indices(g);
+        for (unsigned int i = 0; i < 8; ++i)
+          for (unsigned int k = 0; k < q.size(); ++k)
+            mass_.local_element(part.global_to_local(g[i])) +=
+                mat_.density * fv.shape_value(i, k) * fv.shape_value(i, k) * fv.JxW(k);
+      }
+    condense(mass_);
+    mass_.compress(VectorOperation::add);
+    for (unsigned int i = 0; i < mass_.locally_owned_size(); ++i)
+      inv_mass_.local_element(i) = mass_.local_element(i) > 0 ? 1.0 / mass_.local_element(i) : 0;
+  }
+
+  void Block::collect_prescribed()
+  {
+    std::fill(prescribed_.begin(), prescribed_.end(), 0);
+    for (auto &bc : vbcs_)
+    {
+      bc.dofs = boundary_dofs(bc.boundary, static_cast<int>(bc.component));
+      for (unsigned int i : bc.dofs)
+        prescribed_[i] = 1;
+    }
+  }
+
+  void Block::repartition(const std::function<unsigned int(const Point<2> &)> &weight)
+  {
+    if (!initialized_)
+      throw std::logic_error("fem::Block::repartition() before initialize()");
+    // 1. history per cell, indexed by active cell index
+    constexpr unsigned int per_q = 13; // ep[4], alpha, ezz, stress[4], strain[3]
+    using Packed = std::array<double, 4 * per_q>;
+    std::vector<Packed> packed(tria_.n_active_cells());
+    for (std::size_t ci = 0; ci < cells_.size(); ++ci)
+    {
+      Packed &p = packed[cells_[ci].active_index];
+      for (unsigned int k = 0; k < 4; ++k)
+      {
+        const std::size_t qi = 4 * ci + k;
+        double *d = p.data() + per_q * k;
+        for (int j = 0; j < 4; ++j)
+          d[j] = state_[qi].ep[j], d[6 + j] = stress_[qi][j];
+        d[4] = state_[qi].alpha, d[5] = state_[qi].ezz;
+        for (int j = 0; j < 3; ++j)
+          d[10 + j] = strain_[qi][j];
+      }
+    }
+    // 2. nodal vectors: the condensed ones (forces) get their master's value on
+    //    the slave too, since the new partition may pick the other side as master
+    for (Vec *v : {&force_, &work_force_})
+    {
+      v->update_ghost_values();
+      copy_to_slaves(*v);
+    }
+    u_.update_ghost_values();
+    v_.update_ghost_values();
+    parallel::distributed::CellDataTransfer<2, 2, std::vector<Packed>> cdt(tria_);
+    cdt.prepare_for_coarsening_and_refinement(packed);
+    parallel::distributed::SolutionTransfer<2, Vec> st(dof_);
+    st.prepare_for_coarsening_and_refinement(
+        std::vector<const Vec *>{&u_, &v_, &force_, &work_force_});
+    auto conn = tria_.signals.weight.connect(
+        [&](const typename Triangulation<2>::cell_iterator &cell,
+            const typename Triangulation<2>::CellStatus) { return weight(cell->center()); });
+    tria_.repartition();
+    conn.disconnect();
+
+    // 3. the new partition: dofs, constraints, cells, mass, boundary data
+    setup_dofs();
+    compute_cells();
+    Vec nu, nv, nf, nw;
+    for (Vec *v : {&nu, &nv, &nf, &nw})
+      v->reinit(u_);
+    std::vector<Vec *> out{&nu, &nv, &nf, &nw};
+    st.interpolate(out);
+    std::vector<Packed> unpacked(tria_.n_active_cells());
+    cdt.unpack(unpacked);
+    for (std::size_t ci = 0; ci < cells_.size(); ++ci)
+    {
+      const Packed &p = unpacked[cells_[ci].active_index];
+      for (unsigned int k = 0; k < 4; ++k)
+      {
+        const std::size_t qi = 4 * ci + k;
+        const double *d = p.data() + per_q * k;
+        for (int j = 0; j < 4; ++j)
+          state_[qi].ep[j] = d[j], stress_[qi][j] = d[6 + j];
+        state_[qi].alpha = d[4], state_[qi].ezz = d[5];
+        for (int j = 0; j < 3; ++j)
+          strain_[qi][j] = d[10 + j];
+      }
+    }
+    const unsigned int n = u_.locally_owned_size();
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      u_.local_element(i) = nu.local_element(i), v_.local_element(i) = nv.local_element(i);
+      force_.local_element(i) = nf.local_element(i), work_force_.local_element(i) = nw.local_element(i);
+    }
+    for (const auto &[sl, m] : slaves_)
+      if (sl < n)
+        force_.local_element(sl) = 0, work_force_.local_element(sl) = 0;
+    u_.update_ghost_values();
+    v_.update_ghost_values();
+    copy_to_slaves(u_);
+    copy_to_slaves(v_);
+    assemble_mass();
+    collect_prescribed();
+    for (auto &l : loads_)
+    {
+      l.f.reinit(u_);
+      assemble_boundary(l.boundary, l.traction, l.f);
+    }
+    external_force(time_, fext_);
+    // 4. the energy accumulators are sums over ranks: keep them on rank 0
+    const double acc[3] = {Utilities::MPI::sum(plastic_, comm_), Utilities::MPI::sum(damping_, comm_),
+                           Utilities::MPI::sum(external_, comm_)};
+    const bool root = Utilities::MPI::this_mpi_process(comm_) == 0;
+    plastic_ = root ? acc[0] : 0, damping_ = root ? acc[1] : 0, external_ = root ? acc[2] : 0;
+  }
+
   void Block::initialize()
   {
     if (initialized_)
       throw std::logic_error("fem::Block::initialize() called twice");
-    // lumped mass: Gauss-Lobatto points at the vertices make it diagonal
-    {
-      const QGaussLobatto<2> q(2);
-      FEValues<2> fv(mapping_, fe_, q, update_values | update_JxW_values);
-      mass_ = 0;
-      const auto &part = *u_.get_partitioner();
-      std::vector<types::global_dof_index> g(8);
-      for (const auto &cell : dof_.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          fv.reinit(cell);
-          cell->get_dof_indices(g);
-          for (unsigned int i = 0; i < 8; ++i)
-            for (unsigned int k = 0; k < q.size(); ++k)
-              mass_.local_element(part.global_to_local(g[i])) +=
-                  mat_.density * fv.shape_value(i, k) * fv.shape_value(i, k) * fv.JxW(k);
-        }
-      condense(mass_);
-      mass_.compress(VectorOperation::add);
-      for (unsigned int i = 0; i < mass_.locally_owned_size(); ++i)
-        inv_mass_.local_element(i) = mass_.local_element(i) > 0 ? 1.0 / mass_.local_element(i) : 0;
-    }
+    assemble_mass();
     if (fp_.time_step > 0)
     {
       if (fp_.time_step > dt_bound_)

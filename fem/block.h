@@ -85,6 +85,11 @@ namespace fem
     /// Returns the CG iterations. Throws if the solution is not elastic.
     unsigned int static_preload(double tolerance = 1e-12);
     void step();
+    /// New partition of the cells over the ranks by the given cell weights (p4est),
+    /// carrying u, v, the forces and the quadrature-point history (plastic strain,
+    /// hardening, stresses) to the new owners; a run continues as if nothing had
+    /// happened (FemMpi test: to rounding). weight: of a cell centre, >= 1.
+    void repartition(const std::function<unsigned int(const Point<2> &)> &weight);
 
     double time() const { return time_; }
     double time_step() const { return dt_; }
@@ -122,14 +127,20 @@ namespace fem
   private:
     struct VelocityBC
     {
+      types::boundary_id boundary;
+      unsigned int component;
       std::vector<unsigned int> dofs; ///< local indices, owned, not slaves
       std::function<double(double)> v;
     };
     struct Load
     {
+      types::boundary_id boundary;
+      std::function<Tensor<1, 2>(const Tensor<1, 2> &)> traction; ///< of the normal
       Vec f; ///< nodal forces of the unit load (condensed, owned)
       std::function<double(double)> scale;
     };
+    void assemble_mass();
+    void collect_prescribed();
 
     void make_mesh();
     void setup_dofs();

@@ -5,3 +5,8 @@ target_include_directories(bench_dem_lattice PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE
 add_executable(bench_dem_interface bench_dem_interface.cc)
 target_link_libraries(bench_dem_interface PRIVATE dem)
 target_include_directories(bench_dem_interface PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+# FEM bulk block (deal.II): serial and under mpirun.
+add_executable(bench_fem_block bench_fem_block.cc)
+target_link_libraries(bench_fem_block fem)
+target_include_directories(bench_fem_block PRIVATE ${CMAKE_SOURCE_DIR})
+deal_ii_setup_target(bench_fem_block)

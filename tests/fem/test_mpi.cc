@@ -53,10 +53,12 @@ namespace
     fem::Energy e;
     fem::Averages top;
     double u_static;
-    unsigned int local_cells;
+    unsigned int local_cells, cells_before;
   };
 
-  Vibration vibrate(MPI_Comm comm)
+  /// repartition: after 1500 of the 3000 steps, new cell weights (8 on the
+  /// right half) move cells between the ranks with their history.
+  Vibration vibrate(MPI_Comm comm, bool repartition = false)
   {
     fem::MeshParameters mp;
     // wide and shallow (40 x 3 cells): a split of the 120 cells into two halves
@@ -80,11 +82,17 @@ namespace
           {});
       b.prescribe_velocity(fem::Block::bottom, 0, [](double) { return 0.0; });
       b.prescribe_velocity(fem::Block::bottom, 1, [](double) { return 0.0; });
-      b.apply_traction(fem::Block::top, dealii::Tensor<1, 2>({3e6, -5e6}),
+      // large enough to yield near the top: the history must move with the cells
+      b.apply_traction(fem::Block::top, dealii::Tensor<1, 2>({250e6, -400e6}),
                        [](double t) { return std::min(1.0, t / 1e-8); });
       b.initialize();
+      out.cells_before = b.n_local_cells();
       for (int n = 0; n < 3000; ++n)
+      {
+        if (repartition && n == 1500)
+          b.repartition([&](const dealii::Point<2> &x) { return x[0] > 0.5 * mp.length ? 8u : 1u; });
         b.step();
+      }
       out.e = b.energy();
       out.top = b.average([&](const dealii::Point<2> &x) { return x[1] > mp.height - mp.face_size; });
       out.local_cells = b.n_local_cells();
@@ -106,19 +114,28 @@ namespace
 TEST(FemMpi, TensionPlaneStressSameAsSerial) { tension(dem::PlaneState::plane_stress); }
 TEST(FemMpi, TensionPlaneStrainSameAsSerial) { tension(dem::PlaneState::plane_strain); }
 
-TEST(FemMpi, PeriodicVibrationAndPreloadSameAsSerial)
+namespace
 {
-  const Vibration p = vibrate(MPI_COMM_WORLD), s = vibrate(MPI_COMM_SELF);
+  double vibration_difference(const Vibration &p, const Vibration &s)
+  {
   const double E = s.e.kinetic + s.e.elastic;
   const double d[] = {rel(p.e.kinetic, s.e.kinetic, E), rel(p.e.elastic, s.e.elastic, E),
-                      rel(p.e.external, s.e.external, E),
+                      rel(p.e.external, s.e.external, E), rel(p.e.plastic, s.e.plastic, E),
                       rel(p.top.ux, s.top.ux, std::abs(s.top.ux) + std::abs(s.top.uy)),
                       rel(p.top.uy, s.top.uy, std::abs(s.top.ux) + std::abs(s.top.uy)),
                       rel(p.top.vx, s.top.vx, std::abs(s.top.vx) + std::abs(s.top.vy)),
                       rel(p.u_static, s.u_static, std::abs(s.u_static))};
-  double worst = 0;
-  for (double x : d)
-    worst = std::max(worst, x);
+    double worst = 0;
+    for (double x : d)
+      worst = std::max(worst, x);
+    return worst;
+  }
+} // namespace
+
+TEST(FemMpi, PeriodicVibrationAndPreloadSameAsSerial)
+{
+  const Vibration p = vibrate(MPI_COMM_WORLD), s = vibrate(MPI_COMM_SELF);
+  const double worst = vibration_difference(p, s);
   const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::printf("MPI periodic block: %u ranks (this rank owns %u of the cells), largest "
@@ -128,4 +145,19 @@ TEST(FemMpi, PeriodicVibrationAndPreloadSameAsSerial)
   EXPECT_LT(worst, 1e-10);
   if (ranks > 1)
     EXPECT_GT(p.local_cells, 0u);
+}
+
+TEST(FemMpi, RepartitionCarriesTheHistory)
+{
+  const Vibration r = vibrate(MPI_COMM_WORLD, true), s = vibrate(MPI_COMM_SELF);
+  const double worst = vibration_difference(r, s);
+  const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  std::printf("MPI repartition, rank %u of %u: %u cells before, %u after; plastic work %.4g J/m; "
+              "largest difference to the serial run %.3g relative\n",
+              rank, ranks, r.cells_before, r.local_cells, r.e.plastic, worst);
+  EXPECT_GT(s.e.plastic, 0.0); // the history is not trivial
+  EXPECT_LT(worst, 1e-10);
+  if (ranks > 1)
+    EXPECT_NE(r.cells_before, r.local_cells); // cells did move
 }

@@ -5,7 +5,7 @@
 // Tolerances:
 //  - E (or E/(1-nu^2)), nu, yield (0.2 % offset) and hardening within 1 % (the
 //    issue's): the stress state is homogeneous uniaxial stress, so the only
-//    errors are the quasi-static dynamics (Rayleigh damping at 5 % of the lowest
+//    errors are the quasi-static dynamics (Rayleigh damping at 2 % of the lowest
 //    mode, ~100 wave transits) and the fit; measured 0.01-0.2 %.
 //  - plane stress |sigma_zz| < 1e-8 sigma_y at every quadrature point (the
 //    issue's; the return iterates to 1e-12 sigma_y).
@@ -40,7 +40,7 @@ namespace
     d.plane_state = ps;
     fem::FEMParameters fp;
     fp.plane_state = ps;
-    fem::FESpecimenParameters fs; // cells 2 d, damping 5 % of the lowest mode
+    fem::FESpecimenParameters fs; // cells 2 d, damping 2 % of the lowest mode
     return fem::run_fe_specimen(MPI_COMM_WORLD, test::bronze(), d, fp, fs, specimen(final_strain),
                                 {}, szz);
   }
