@@ -127,8 +127,13 @@ namespace
                   100 * sp.final_strain, sp.strain_rate,
                   dealii::Utilities::MPI::n_mpi_processes(comm));
     Progress progress;
+    fem::FESpecimenParameters fso = fs;
+    fso.snapshot_directory = out.directory;
+    if (root)
+      dem::make_directories(out.directory);
+    MPI_Barrier(comm);
     const dem::SpecimenResult res = fem::run_fe_specimen(
-        comm, mat, dem_prm, fp, fs, sp,
+        comm, mat, dem_prm, fp, fso, sp,
         [&](double f, const dem::SpecimenRow &r)
         {
           if (root)
@@ -141,7 +146,6 @@ namespace
         });
     if (!root)
       return 0;
-    dem::make_directories(out.directory);
     dem::write_file_atomic(out.directory + "/stress_strain.csv", dem::specimen_csv(res.rows));
     dem::write_file_atomic(out.directory + "/summary.json",
                            fem::fe_specimen_summary_json(res.summary, mat, dem_prm, fp, fs, sp,
@@ -170,8 +174,9 @@ namespace
                                           (pe ? "plane strain" : "plane stress")),
               png);
     }
-    std::printf("  files: %s/stress_strain.csv, %s/summary.json\n", out.directory.c_str(),
-                out.directory.c_str());
+    std::printf("  files: %s/stress_strain.csv, %s/summary.json, %s/fem_0000.pvtu and fem_0001.pvtu "
+                "(ParaView: u, v, stress, eps_p)\n",
+                out.directory.c_str(), out.directory.c_str(), out.directory.c_str());
     return 0;
   }
 } // namespace

@@ -19,6 +19,8 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -1006,6 +1008,35 @@ namespace fem
     for (int j = 0; j < 6; ++j)
       out.add_data_vector(cd[j], names[j], DataOut<2>::type_cell_data);
     out.build_patches(mapping_);
-    return out.write_vtu_with_pvtu_record(directory + "/", "fem", index, comm_, 4, 0);
+    // each rank writes its piece under a temporary name and renames it; rank 0
+    // writes the record last, the same way
+    const unsigned int rank = Utilities::MPI::this_mpi_process(comm_);
+    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm_);
+    const std::string stem = "fem_" + Utilities::int_to_string(index, 4);
+    auto piece = [&](unsigned int r) { return stem + "." + Utilities::int_to_string(r, 4) + ".vtu"; };
+    auto write_renamed = [&](const std::string &name, const auto &writer)
+    {
+      const std::string path = directory + "/" + name;
+      {
+        std::ofstream o(path + ".part");
+        writer(o);
+        if (!o)
+          throw std::runtime_error("fem::Block::write_output: cannot write " + path + ".part");
+      }
+      if (std::rename((path + ".part").c_str(), path.c_str()) != 0)
+        throw std::runtime_error("fem::Block::write_output: cannot rename " + path + ".part");
+    };
+    write_renamed(piece(rank), [&](std::ostream &o) { out.write_vtu(o); });
+    MPI_Barrier(comm_);
+    const std::string final_rec = stem + ".pvtu";
+    if (rank == 0)
+    {
+      std::vector<std::string> names;
+      for (unsigned int r = 0; r < ranks; ++r)
+        names.push_back(piece(r));
+      write_renamed(final_rec, [&](std::ostream &o) { out.write_pvtu_record(o, names); });
+    }
+    MPI_Barrier(comm_);
+    return final_rec;
   }
 } // namespace fem

@@ -114,7 +114,10 @@ namespace fem
     /// Stresses {xx, yy, zz, xy} at the quadrature points of this rank's cells.
     const std::vector<std::array<double, 4>> &point_stresses() const { return stress_; }
 
-    /// VTU + PVTU of u, v (nodal) and stress, eps_p (cells), numbered `index`.
+    /// VTU + PVTU of u, v (nodal) and stress, eps_p (cells) as
+    /// directory/fem_NNNN.pvtu (+ one .vtu per rank); the files are written under
+    /// temporary names first and renamed, so a crash leaves no half-written
+    /// snapshot. Collective. Returns the .pvtu file name (without directory).
     std::string write_output(const std::string &directory, unsigned int index) const;
 
     types::global_cell_index n_cells() const { return tria_.n_global_active_cells(); }

@@ -4,6 +4,8 @@
 
 #include "dem/parameters.h"
 
+#include <string>
+
 namespace fem
 {
   enum class FineFace
@@ -51,6 +53,8 @@ namespace fem
     double cell_size = 0;      ///< 0: 2 d
     double growth_ratio = 1.0; ///< grading from the bottom face (1 = uniform)
     double max_size = 0;       ///< 0: 4 x cell size
+    /// If not empty: VTU snapshots fem_0000 (start) and fem_0001 (end) there.
+    std::string snapshot_directory;
     double damping_ratio = 0.02; ///< of the lowest axial mode, as stiffness damping (0.05 costs 2.9x the steps for the same fits)
   };
 

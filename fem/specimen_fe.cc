@@ -115,12 +115,16 @@ namespace fem
         progress(static_cast<double>(block.steps()) / static_cast<double>(nsteps), r);
     };
     record();
+    if (!fs.snapshot_directory.empty())
+      block.write_output(fs.snapshot_directory, 0);
     for (std::size_t n = 1; n <= nsteps; ++n)
     {
       block.step();
       if (n % every == 0 || n == nsteps)
         record();
     }
+    if (!fs.snapshot_directory.empty())
+      block.write_output(fs.snapshot_directory, 1);
     auto &sm = res.summary;
     dem::fit_specimen(res.rows, mat, fp.plane_state, sm);
     sm.elements = block.n_cells();

@@ -129,14 +129,14 @@ set(FEM_SMALL "--set;Specimen/Width elements=16;--set;Specimen/Height rows=32;--
 add_test(NAME specimen_test_fem_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SPEC} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_fem
     "-DARGS=${FEM_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_fem;${FEM_PRM}"
-    "-DEXPECT_FILES=stress_strain.csv;summary.json"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json;fem_0000.pvtu;fem_0001.pvtu;fem_0001.0000.vtu"
     "-DEXPECT_JSON=\"model\": \"FEM\";\"youngs_modulus_Pa\": 1\\.1[78];\"yield_stress_Pa\": 3[56]"
     -P ${SCENE}/run_app_check.cmake)
 add_test(NAME specimen_test_fem_mpirun
   COMMAND ${CMAKE_COMMAND} "-DAPP=${MPIEXEC_PROGRAM};--allow-run-as-root;--oversubscribe;-np;2;${SPEC}"
     -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_fem_mpi
     "-DARGS=${FEM_SMALL};--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_fem_mpi;${FEM_PRM}"
-    "-DEXPECT_FILES=stress_strain.csv;summary.json"
+    "-DEXPECT_FILES=stress_strain.csv;summary.json;fem_0001.pvtu;fem_0001.0000.vtu;fem_0001.0001.vtu"
     "-DEXPECT_JSON=\"model\": \"FEM\";\"youngs_modulus_Pa\": 1\\.1[78]"
     -P ${SCENE}/run_app_check.cmake)
 function(fdc_bad_fem name msg)

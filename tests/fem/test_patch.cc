@@ -12,6 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace
 {
@@ -69,3 +72,29 @@ namespace
 
 TEST(FemPatch, PlaneStress) { patch(dem::PlaneState::plane_stress); }
 TEST(FemPatch, PlaneStrain) { patch(dem::PlaneState::plane_strain); }
+
+// The VTU snapshot of a block: a .pvtu record naming one piece per rank, with the
+// nodal and cell fields, written without leftover temporary files.
+TEST(FemOutput, WritesPvtuWithFields)
+{
+  fem::MeshParameters mp;
+  mp.length = 8e-6, mp.height = 6e-6, mp.face_size = 2e-6, mp.fine_face = fem::FineFace::none;
+  fem::Block b(MPI_COMM_WORLD, test::bronze(), fem::FEMParameters(), mp);
+  b.prescribe_velocity(fem::Block::bottom, 1, [](double) { return 0.0; });
+  b.initialize();
+  const std::string dir = "fem_output_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string rec = b.write_output(dir, 7);
+  EXPECT_EQ(rec, "fem_0007.pvtu");
+  std::ifstream in(dir + "/" + rec);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string r = text.str();
+  for (const char *f : {"displacement", "velocity", "sigma_eq", "eps_p", "fem_0007.0000.vtu"})
+    EXPECT_NE(r.find(f), std::string::npos) << f;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/fem_0007.0000.vtu"));
+  for (const auto &e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".part"), std::string::npos) << e.path();
+  std::filesystem::remove_all(dir);
+}
