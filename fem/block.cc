@@ -301,11 +301,13 @@ namespace fem
   }
 
   void Block::assemble_boundary(types::boundary_id b,
-                                const std::function<Tensor<1, 2>(const Tensor<1, 2> &)> &traction,
+                                const std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> &traction,
                                 Vec &out) const
   {
     const QGauss<1> q(2);
-    FEFaceValues<2> fv(mapping_, fe_, q, update_values | update_normal_vectors | update_JxW_values);
+    FEFaceValues<2> fv(mapping_, fe_, q,
+                       update_values | update_normal_vectors | update_JxW_values |
+                           update_quadrature_points);
     out = 0;
     const auto &part = *u_.get_partitioner();
     std::vector<types::global_dof_index> g(8);
@@ -318,7 +320,7 @@ namespace fem
             cell->get_dof_indices(g);
             for (unsigned int k = 0; k < q.size(); ++k)
             {
-              const Tensor<1, 2> t = traction(fv.normal_vector(k));
+              const Tensor<1, 2> t = traction(fv.quadrature_point(k), fv.normal_vector(k));
               for (unsigned int i = 0; i < 8; ++i)
                 out.local_element(part.global_to_local(g[i])) +=
                     t[comp_[i]] * fv.shape_value(i, k) * fv.JxW(k);
@@ -333,7 +335,21 @@ namespace fem
   {
     Load l;
     l.boundary = b;
-    l.traction = [t0](const Tensor<1, 2> &) { return t0; };
+    l.traction = [t0](const Point<2> &, const Tensor<1, 2> &) { return t0; };
+    l.f.reinit(u_);
+    assemble_boundary(b, l.traction, l.f);
+    l.scale = std::move(scale);
+    loads_.push_back(std::move(l));
+  }
+
+  void Block::apply_traction_field(
+      types::boundary_id b,
+      std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> traction,
+      std::function<double(double)> scale)
+  {
+    Load l;
+    l.boundary = b;
+    l.traction = std::move(traction);
     l.f.reinit(u_);
     assemble_boundary(b, l.traction, l.f);
     l.scale = std::move(scale);
@@ -344,7 +360,7 @@ namespace fem
   {
     Load l;
     l.boundary = b;
-    l.traction = [](const Tensor<1, 2> &n) { return -n; };
+    l.traction = [](const Point<2> &, const Tensor<1, 2> &n) { return -n; };
     l.f.reinit(u_);
     assemble_boundary(b, l.traction, l.f);
     l.scale = std::move(p);

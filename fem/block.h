@@ -72,6 +72,11 @@ namespace fem
     /// Traction scale(t) * t0 (Pa) on boundary b.
     void apply_traction(types::boundary_id b, const Tensor<1, 2> &t0,
                         std::function<double(double)> scale);
+    /// Traction scale(t) * t(x, n) (Pa) on boundary b, varying along it.
+    void apply_traction_field(
+        types::boundary_id b,
+        std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> traction,
+        std::function<double(double)> scale);
     /// Pressure p(t) (Pa, compressive positive): traction -p n on boundary b.
     void apply_pressure(types::boundary_id b, std::function<double(double)> p);
     /// Initial displacement and velocity at the nodes (before initialize()).
@@ -138,7 +143,7 @@ namespace fem
     struct Load
     {
       types::boundary_id boundary;
-      std::function<Tensor<1, 2>(const Tensor<1, 2> &)> traction; ///< of the normal
+      std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> traction; ///< of the normal
       Vec f; ///< nodal forces of the unit load (condensed, owned)
       std::function<double(double)> scale;
     };
@@ -154,7 +159,7 @@ namespace fem
     void copy_to_slaves(Vec &v) const; ///< after update_ghost_values
     void external_force(double t, Vec &out) const;
     void assemble_boundary(types::boundary_id b,
-                           const std::function<Tensor<1, 2>(const Tensor<1, 2> &)> &traction,
+                           const std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> &traction,
                            Vec &out) const;
     std::vector<unsigned int> boundary_dofs(types::boundary_id b, int component) const;
 

@@ -107,7 +107,7 @@ add_test(NAME specimen_test_deterministic
 # Issue 5: the deal.II bulk (fem/); physics tests in Release (deal.II is ~50x
 # slower in Debug).
 add_executable(fem_tests fem/fem_main.cc fem/test_patch.cc fem/test_tension_fe.cc
-  fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc)
+  fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc fem/test_locking.cc)
 target_link_libraries(fem_tests fem dem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
 deal_ii_setup_target(fem_tests)
