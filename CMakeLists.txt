@@ -37,6 +37,7 @@ add_subdirectory(dem)
 add_subdirectory(io)
 # --- FEM bulk (deal.II) --------------------------------------------------------
 add_subdirectory(fem)
+add_subdirectory(coupling)
 # --- deal.II modules and apps ---------------------------------------------------
 add_subdirectory(apps)
 

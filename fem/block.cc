@@ -212,7 +212,7 @@ namespace fem
   void Block::compute_cells()
   {
     const QGauss<2> q(2);
-    FEValues<2> fv(mapping_, fe_, q, update_gradients | update_JxW_values);
+    FEValues<2> fv(mapping_, fe_, q, update_gradients | update_JxW_values | update_quadrature_points);
     const auto &part = *u_.get_partitioner();
     std::vector<types::global_dof_index> g(8);
     cells_.clear();
@@ -229,6 +229,10 @@ namespace fem
       for (unsigned int k = 0; k < 4; ++k)
       {
         c.jxw[k] = fv.JxW(k);
+        c.qp[k] = fv.quadrature_point(k);
+        c.wq[k] = weight_ ? weight_(c.qp[k]) : 1.0;
+        if (!(c.wq[k] >= 0.0 && c.wq[k] <= 1.0))
+          throw std::invalid_argument("fem::Block: the handshake weight must lie in [0, 1]");
         c.volume += c.jxw[k];
         for (unsigned int i = 0; i < 8; ++i)
         {
@@ -425,7 +429,7 @@ namespace fem
           if (commit)
           {
             state_[qi] = now;
-            wp += dwp * c.jxw[k];
+            wp += dwp * c.jxw[k] * c.wq[k];
           }
         }
         if (commit)
@@ -442,7 +446,7 @@ namespace fem
           double fi = sig[a][0] * c.grad[k][i][0] + sig[a][1] * c.grad[k][i][1];
           if (bbar_)
             fi += sm * (c.bbar[i] - c.grad[k][i][a]);
-          fe[i] += fi * c.jxw[k];
+          fe[i] += fi * c.jxw[k] * c.wq[k];
         }
       }
       for (unsigned int i = 0; i < 8; ++i)
@@ -456,9 +460,14 @@ namespace fem
 
   void Block::assemble_mass()
   {
-    // lumped mass: Gauss-Lobatto points at the vertices make it diagonal
-    const QGaussLobatto<2> q(2);
-    FEValues<2> fv(mapping_, fe_, q, update_values | update_JxW_values);
+    // lumped mass: Gauss-Lobatto points at the vertices make it diagonal. With a
+    // handshake weight: the row sum of the weighted consistent mass, int rho w N_i
+    // (Gauss 2x2), positive also at nodes where w = 0.
+    const bool weighted = static_cast<bool>(weight_);
+    const QGaussLobatto<2> ql(2);
+    const QGauss<2> qg(2);
+    const Quadrature<2> &q = weighted ? static_cast<const Quadrature<2> &>(qg) : ql;
+    FEValues<2> fv(mapping_, fe_, q, update_values | update_JxW_values | update_quadrature_points);
     mass_ = 0;
     const auto &part = *u_.get_partitioner();
     std::vector<types::global_dof_index> g(8);
@@ -470,12 +479,28 @@ namespace fem
         for (unsigned int i = 0; i < 8; ++i)
           for (unsigned int k = 0; k < q.size(); ++k)
             mass_.local_element(part.global_to_local(g[i])) +=
-                mat_.density * fv.shape_value(i, k) * fv.shape_value(i, k) * fv.JxW(k);
+                weighted ? mat_.density * weight_(fv.quadrature_point(k)) * fv.shape_value(i, k) *
+                               fv.JxW(k)
+                         : mat_.density * fv.shape_value(i, k) * fv.shape_value(i, k) * fv.JxW(k);
       }
     condense(mass_);
     mass_.compress(VectorOperation::add);
     for (unsigned int i = 0; i < mass_.locally_owned_size(); ++i)
       inv_mass_.local_element(i) = mass_.local_element(i) > 0 ? 1.0 / mass_.local_element(i) : 0;
+  }
+
+  void Block::set_weight(std::function<double(const Point<2> &)> w)
+  {
+    if (initialized_)
+      throw std::logic_error("fem::Block::set_weight() must come before initialize()");
+    weight_ = std::move(w);
+    compute_cells();
+  }
+
+  void Block::velocity_changed()
+  {
+    v_.update_ghost_values();
+    copy_to_slaves(v_);
   }
 
   void Block::collect_prescribed()
@@ -914,7 +939,8 @@ namespace fem
     }
     for (std::size_t ci = 0; ci < cells_.size(); ++ci)
       for (unsigned int k = 0; k < 4; ++k)
-        e.elastic += j2_.elastic_energy(stress_[4 * ci + k].data()) * cells_[ci].jxw[k];
+        e.elastic += j2_.elastic_energy(stress_[4 * ci + k].data()) * cells_[ci].jxw[k] *
+                     cells_[ci].wq[k];
     e.plastic = plastic_, e.damping = damping_, e.external = external_;
     double a[5] = {e.kinetic, e.elastic, e.plastic, e.damping, e.external};
     Utilities::MPI::sum(ArrayView<const double>(a, 5), comm_, ArrayView<double>(a, 5));

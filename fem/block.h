@@ -83,6 +83,11 @@ namespace fem
     void set_initial(const std::function<Tensor<1, 2>(const Point<2> &)> &u0,
                      const std::function<Tensor<1, 2>(const Point<2> &)> &v0);
 
+    /// Handshake weight w(x) in [0, 1] (coupling, DESIGN.md 6): the internal force,
+    /// the damping, the elastic and plastic energies are integrated with w, and the
+    /// mass is the row sum of the w-weighted consistent mass (Gauss 2x2), so a node
+    /// where w reaches 0 keeps the mass of its neighbourhood. Before initialize().
+    void set_weight(std::function<double(const Point<2> &)> w);
     /// Mass, time step and the forces at t = 0; call after the loads.
     void initialize();
     /// Elastic static solve under the loads at the current time (prescribed
@@ -124,6 +129,24 @@ namespace fem
     /// temporary names first and renamed, so a crash leaves no half-written
     /// snapshot. Collective. Returns the .pvtu file name (without directory).
     std::string write_output(const std::string &directory, unsigned int index) const;
+
+    // ---- access for the coupling (coupling/) ----
+    const DoFHandler<2> &dof_handler() const { return dof_; }
+    const Mapping<2> &mapping() const { return mapping_; }
+    const parallel::distributed::Triangulation<2> &triangulation() const { return tria_; }
+    /// Nodal velocity (owned entries writable; call velocity_changed() after).
+    Vec &velocity() { return v_; }
+    const Vec &velocity() const { return v_; }
+    const Vec &displacement() const { return u_; }
+    /// Lumped (weighted) nodal mass; 0 on periodic slaves (their mass is on the master).
+    const Vec &lumped_mass() const { return mass_; }
+    /// Ghost exchange and periodic slaves after the owned velocities were changed.
+    void velocity_changed();
+    /// Adds the entries of periodic slaves onto their masters (before a
+    /// compress(add)), as the block does with its own forces.
+    void condense_vector(Vec &v) const { condense(v); }
+    /// 1 if the local entry i is a prescribed velocity component.
+    bool is_prescribed(unsigned int i) const { return prescribed_[i] != 0; }
 
     types::global_cell_index n_cells() const { return tria_.n_global_active_cells(); }
     types::global_dof_index n_dofs() const { return dof_.n_dofs(); }
@@ -184,6 +207,8 @@ namespace fem
       double jxw[4];
       double bbar[8];       ///< volume mean of d N_i / d x_{c(i)}
       double volume;
+      double wq[4];  ///< handshake weight at the quadrature points (1 without)
+      Point<2> qp[4];
       Point<2> center;
       unsigned int active_index;
     };
@@ -199,6 +224,7 @@ namespace fem
     std::vector<VelocityBC> vbcs_;
     std::vector<unsigned char> prescribed_; ///< per local entry
     std::function<Tensor<1, 2>(const Point<2> &)> u0_, v0_;
+    std::function<double(const Point<2> &)> weight_;
 
     double time_ = 0, dt_ = 0, dt_bound_ = 0;
     std::size_t steps_ = 0;

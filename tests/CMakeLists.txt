@@ -16,6 +16,12 @@ target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)
 gtest_discover_tests(dem_unit_tests DISCOVERY_TIMEOUT 60)
 
+# Overlap weights of the coupling (no deal.II)
+add_executable(coupling_unit_tests coupling/test_weights.cc)
+target_link_libraries(coupling_unit_tests PRIVATE GTest::gtest_main)
+target_include_directories(coupling_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
+gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60)
+
 # Snapshots (HDF5, no deal.II)
 add_executable(output_tests unit/test_snapshot.cc)
 target_link_libraries(output_tests PRIVATE fdc_output GTest::gtest_main)
@@ -107,16 +113,17 @@ add_test(NAME specimen_test_deterministic
 # Issue 5: the deal.II bulk (fem/); physics tests in Release (deal.II is ~50x
 # slower in Debug).
 add_executable(fem_tests fem/fem_main.cc fem/test_patch.cc fem/test_tension_fe.cc
-  fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc fem/test_locking.cc)
-target_link_libraries(fem_tests fem dem GTest::gtest)
-target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+  fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc fem/test_locking.cc
+  coupling/test_fe_points.cc)
+target_link_libraries(fem_tests coupling fem dem GTest::gtest)
+target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit ${CMAKE_SOURCE_DIR}/tests/fem)
 deal_ii_setup_target(fem_tests)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 120)
 
 # Issue 5, test 5: the same problems on 2 MPI ranks and on one.
-add_executable(fem_mpi_tests fem/fem_main.cc fem/test_mpi.cc)
-target_link_libraries(fem_mpi_tests fem dem GTest::gtest)
-target_include_directories(fem_mpi_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+add_executable(fem_mpi_tests fem/fem_main.cc fem/test_mpi.cc coupling/test_fe_points.cc)
+target_link_libraries(fem_mpi_tests coupling fem dem GTest::gtest)
+target_include_directories(fem_mpi_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit ${CMAKE_SOURCE_DIR}/tests/fem)
 deal_ii_setup_target(fem_mpi_tests)
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
 add_test(NAME fem_mpi_two_ranks

@@ -1,0 +1,106 @@
+#include "coupling/fe_points.h"
+
+#include <deal.II/matrix_free/fe_point_evaluation.h>
+
+#include <stdexcept>
+
+namespace coupling
+{
+  FEPoints::FEPoints(const fem::Block &block)
+      : block_(block)
+      , rpe_(1e-10)
+  {
+  }
+
+  void FEPoints::reinit(const std::vector<Point<2>> &points)
+  {
+    n_points_ = points.size();
+    rpe_.reinit(points, block_.triangulation(), block_.mapping());
+    if (!rpe_.all_points_found())
+      throw std::invalid_argument("coupling::FEPoints: a point lies outside the FE mesh (the "
+                                  "overlap band must lie inside the FE block)");
+  }
+
+  namespace
+  {
+    using CellIt = typename DoFHandler<2>::active_cell_iterator;
+    CellIt dof_cell(const fem::Block &b, const std::pair<int, int> &c)
+    {
+      return CellIt(&b.triangulation(), c.first, c.second, &b.dof_handler());
+    }
+  } // namespace
+
+  void FEPoints::interpolate(const fem::Vec &v, std::vector<Tensor<1, 2>> &out) const
+  {
+    std::vector<Tensor<1, 2>> values, buffer;
+    const auto &fe = block_.dof_handler().get_fe();
+    const auto &part = *v.get_partitioner();
+    rpe_.evaluate_and_process<Tensor<1, 2>>(
+        values, buffer,
+        [&](const ArrayView<Tensor<1, 2>> &vals,
+            const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd)
+        {
+          FEPointEvaluation<2, 2> eval(block_.mapping(), fe, update_values);
+          std::vector<types::global_dof_index> g(fe.dofs_per_cell);
+          std::vector<double> local(fe.dofs_per_cell);
+          for (unsigned int c = 0; c < cd.cells.size(); ++c)
+          {
+            const CellIt cell = dof_cell(block_, cd.cells[c]);
+            cell->get_dof_indices(g);
+            for (unsigned int i = 0; i < g.size(); ++i)
+              local[i] = v.local_element(part.global_to_local(g[i]));
+            const unsigned int a = cd.reference_point_ptrs[c], b = cd.reference_point_ptrs[c + 1];
+            eval.reinit(cell, ArrayView<const Point<2>>(cd.reference_point_values.data() + a, b - a));
+            eval.evaluate(local, EvaluationFlags::values);
+            for (unsigned int q = 0; q < b - a; ++q)
+              vals[a + q] = eval.get_value(q);
+          }
+        });
+    const auto &ptr = rpe_.get_point_ptrs();
+    out.assign(n_points_, Tensor<1, 2>());
+    for (std::size_t k = 0; k < n_points_; ++k)
+    {
+      const unsigned int n = ptr[k + 1] - ptr[k];
+      for (unsigned int j = ptr[k]; j < ptr[k + 1]; ++j)
+        out[k] += values[j] / static_cast<double>(n);
+    }
+  }
+
+  void FEPoints::distribute(const std::vector<Tensor<1, 2>> &f, fem::Vec &out) const
+  {
+    if (f.size() != n_points_)
+      throw std::invalid_argument("coupling::FEPoints::distribute: one value per point expected");
+    // one input per point; process_and_evaluate hands it to each of the point's
+    // cells, so a point found in n cells passes f / n to each
+    const auto &ptr = rpe_.get_point_ptrs();
+    std::vector<Tensor<1, 2>> input(n_points_), buffer;
+    for (std::size_t k = 0; k < n_points_; ++k)
+      input[k] = f[k] / static_cast<double>(ptr[k + 1] - ptr[k]);
+    const auto &fe = block_.dof_handler().get_fe();
+    const auto &part = *out.get_partitioner();
+    out.zero_out_ghost_values();
+    rpe_.process_and_evaluate<Tensor<1, 2>>(
+        input, buffer,
+        [&](const ArrayView<const Tensor<1, 2>> &vals,
+            const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd)
+        {
+          FEPointEvaluation<2, 2> eval(block_.mapping(), fe, update_values);
+          std::vector<types::global_dof_index> g(fe.dofs_per_cell);
+          std::vector<double> local(fe.dofs_per_cell);
+          for (unsigned int c = 0; c < cd.cells.size(); ++c)
+          {
+            const CellIt cell = dof_cell(block_, cd.cells[c]);
+            cell->get_dof_indices(g);
+            const unsigned int a = cd.reference_point_ptrs[c], b = cd.reference_point_ptrs[c + 1];
+            eval.reinit(cell, ArrayView<const Point<2>>(cd.reference_point_values.data() + a, b - a));
+            for (unsigned int q = 0; q < b - a; ++q)
+              eval.submit_value(vals[a + q], q);
+            eval.integrate(local, EvaluationFlags::values);
+            for (unsigned int i = 0; i < g.size(); ++i)
+              out.local_element(part.global_to_local(g[i])) += local[i];
+          }
+        });
+    block_.condense_vector(out);
+    out.compress(VectorOperation::add);
+  }
+} // namespace coupling
