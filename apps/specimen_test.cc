@@ -128,10 +128,7 @@ namespace
                   dealii::Utilities::MPI::n_mpi_processes(comm));
     Progress progress;
     fem::FESpecimenParameters fso = fs;
-    fso.snapshot_directory = out.directory;
-    if (root)
-      dem::make_directories(out.directory);
-    MPI_Barrier(comm);
+    fso.snapshot_directory = out.directory; // created once the run is set up
     const dem::SpecimenResult res = fem::run_fe_specimen(
         comm, mat, dem_prm, fp, fso, sp,
         [&](double f, const dem::SpecimenRow &r)
@@ -146,6 +143,7 @@ namespace
         });
     if (!root)
       return 0;
+    dem::make_directories(out.directory);
     dem::write_file_atomic(out.directory + "/stress_strain.csv", dem::specimen_csv(res.rows));
     dem::write_file_atomic(out.directory + "/summary.json",
                            fem::fe_specimen_summary_json(res.summary, mat, dem_prm, fp, fs, sp,

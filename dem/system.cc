@@ -1106,11 +1106,13 @@ namespace dem
   double System::elastic_energy() const
   {
     double u = 0.0;
+    // handshake weights (1 outside an overlap band): the pair springs at the pair's
+    // weight (its forces are scaled so), the volumetric part at the element's
     for (std::size_t k = 0; k < p.size(); ++k)
-      u += pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
-                       e.p_side[p.j[k]], p.tau_f[k]);
+      u += p.weight[k] * pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k],
+                                     e.p_side[p.i[k]], e.p_side[p.j[k]], p.tau_f[k]);
     for (std::size_t k = 0; k < e.n_local; ++k)
-      u += e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
+      u += e.weight[k] * e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
     return u;
   }
 

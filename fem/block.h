@@ -145,6 +145,17 @@ namespace fem
     /// Adds the entries of periodic slaves onto their masters (before a
     /// compress(add)), as the block does with its own forces.
     void condense_vector(Vec &v) const { condense(v); }
+    /// Net nodal force f_ext - f_int (- damping) of the last step (condensed).
+    const Vec &net_force() const { return force_; }
+    /// The local index of the periodic master of local entry i (i itself if i is
+    /// not a slave).
+    unsigned int master_of(unsigned int i) const
+    {
+      for (const auto &sm : slaves_)
+        if (sm.first == i)
+          return sm.second;
+      return i;
+    }
     /// 1 if the local entry i is a prescribed velocity component.
     bool is_prescribed(unsigned int i) const { return prescribed_[i] != 0; }
 

@@ -1,5 +1,6 @@
 #include "fem/specimen_fe.h"
 
+#include "dem/io_util.h"
 #include "dem/json.h"
 
 #include <chrono>
@@ -116,7 +117,13 @@ namespace fem
     };
     record();
     if (!fs.snapshot_directory.empty())
+    {
+      // the run is set up (a bad time step has been refused): now the directory
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        dem::make_directories(fs.snapshot_directory);
+      MPI_Barrier(comm);
       block.write_output(fs.snapshot_directory, 0);
+    }
     for (std::size_t n = 1; n <= nsteps; ++n)
     {
       block.step();

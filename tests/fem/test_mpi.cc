@@ -144,7 +144,9 @@ TEST(FemMpi, PeriodicVibrationAndPreloadSameAsSerial)
                 ranks, p.local_cells, worst);
   EXPECT_LT(worst, 1e-10);
   if (ranks > 1)
+  {
     EXPECT_GT(p.local_cells, 0u);
+  }
 }
 
 TEST(FemMpi, RepartitionCarriesTheHistory)
@@ -159,5 +161,7 @@ TEST(FemMpi, RepartitionCarriesTheHistory)
   EXPECT_GT(s.e.plastic, 0.0); // the history is not trivial
   EXPECT_LT(worst, 1e-10);
   if (ranks > 1)
+  {
     EXPECT_NE(r.cells_before, r.local_cells); // cells did move
+  }
 }
