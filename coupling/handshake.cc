@@ -1,5 +1,7 @@
 #include "coupling/handshake.h"
 
+#include <deal.II/base/quadrature.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
 
 #include <cmath>
@@ -8,7 +10,8 @@
 
 namespace coupling
 {
-  std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row)
+  std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
+                                std::vector<std::size_t> *pads)
   {
     auto &e = s.e;
     std::size_t band = 0;
@@ -16,9 +19,21 @@ namespace coupling
     {
       const double wk = w.dem_cell_weight(e.y[k], row);
       if (!(wk > 1e-12))
-        throw std::invalid_argument("coupling: a DEM element lies wholly on the FE side of the "
-                                    "overlap band (weight 0); the DEM region must end where its "
-                                    "weight reaches 0");
+      {
+        if (!pads)
+          throw std::invalid_argument("coupling: a DEM element lies wholly on the FE side of the "
+                                      "overlap band (weight 0); the DEM region must end where "
+                                      "its weight reaches 0");
+        // a pad: completes the neighbourhood of the band's first rows, carries no
+        // force (its pairs have weight 0) and moves with the FE; a token mass
+        // keeps the integrator finite (its velocity is prescribed)
+        pads->push_back(k);
+        e.weight[k] = 0.0;
+        e.mass[k] *= 1e-12, e.inv_mass[k] = 1.0 / e.mass[k];
+        e.inertia[k] *= 1e-12, e.inv_inertia[k] = 1.0 / e.inertia[k];
+        e.no_fracture[k] = 1;
+        continue;
+      }
       e.weight[k] = wk;
       e.mass[k] *= wk, e.inv_mass[k] = 1.0 / e.mass[k];
       e.inertia[k] *= wk, e.inv_inertia[k] = 1.0 / e.inertia[k];
@@ -33,10 +48,11 @@ namespace coupling
     return band;
   }
 
-  Handshake::Handshake(fem::Block &fe, dem::System &s, const OverlapWeights &w)
+  Handshake::Handshake(fem::Block &fe, dem::System &s, const OverlapWeights &w, int pad_group)
       : fe_(fe)
       , s_(s)
       , w_(w)
+      , pad_group_(pad_group)
   {
     if (dealii::Utilities::MPI::n_mpi_processes(fe.communicator()) != 1)
       throw std::invalid_argument("coupling::Handshake: the coupled model runs on one MPI rank "
@@ -47,9 +63,17 @@ namespace coupling
     double lx = s.box.lx;
     std::map<unsigned int, int> node_of; // master x entry -> node
     std::vector<dealii::types::global_dof_index> g(fel.dofs_per_cell);
+    // constraint quadrature: an element's area times the share of its row cell
+    // inside the band (1/2 for the rows on the band's ends), so that the sum over
+    // the band's elements integrates bilinear FE functions over the band exactly
+    // when FE and DEM rows are aligned (docs/coupling.md)
+    const double row = s.prm.element_size * std::sqrt(3.0) / 2.0;
+    const double blo = std::min(w.fe_end(), w.dem_end()), bhi = std::max(w.fe_end(), w.dem_end());
     for (std::size_t k = 0; k < s.e.size(); ++k)
     {
-      if (!(s.e.weight[k] < 1.0))
+      const double c0 = std::max(s.e.y[k] - 0.5 * row, blo), c1 = std::min(s.e.y[k] + 0.5 * row, bhi);
+      const double share = c1 > c0 ? (c1 - c0) / row : 0.0;
+      if (!(share > 1e-12) || s.e.weight[k] == 0.0)
         continue;
       double x = s.e.x[k], y = s.e.y[k];
       if (s.box.periodic_x && lx > 0)
@@ -63,12 +87,14 @@ namespace coupling
       cell->get_dof_indices(g);
       BandElement b;
       b.k = k;
-      b.q = s.e.volume0[k];
+      b.q = s.e.volume0[k] * share;
       int nn = 0;
       for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
       {
         const auto ci = fel.system_to_component_index(i);
-        if (ci.first != 0)
+        // only the nodes whose shape function is nonzero at the point (a point on
+        // a cell face gives exact zeros to the nodes across it; rounding leaves ~1e-17)
+        if (ci.first != 0 || std::abs(fel.shape_value(i, found.second)) < 1e-12)
           continue;
         unsigned int iy = 0;
         for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
@@ -93,10 +119,66 @@ namespace coupling
         b.phi[nn] = fel.shape_value(i, found.second);
         ++nn;
       }
+      for (; nn < 4; ++nn)
+        b.node[nn] = b.node[0], b.phi[nn] = 0.0;
       band_.push_back(b);
     }
     if (band_.empty())
       throw std::invalid_argument("coupling::Handshake: no DEM element in the overlap band");
+    // pads: shape functions and their gradients at the reference positions
+    if (pad_group >= 0)
+    {
+      const auto &grp = s.groups.at(static_cast<std::size_t>(pad_group));
+      std::map<unsigned int, int> pnode_of;
+      for (std::size_t k : grp.members)
+      {
+        double x = s.e.x[k];
+        if (s.box.periodic_x && lx > 0)
+          x -= lx * std::floor(x / lx);
+        const auto found = dealii::GridTools::find_active_cell_around_point(
+            fe.mapping(), dof, dealii::Point<2>(x, s.e.y[k]));
+        if (found.first.state() != dealii::IteratorState::valid)
+          throw std::invalid_argument("coupling::Handshake: a pad element lies outside the FE block");
+        const auto cell = found.first;
+        cell->get_dof_indices(g);
+        dealii::FEValues<2> fv(fe.mapping(), fel,
+                               dealii::Quadrature<2>(std::vector<dealii::Point<2>>{found.second}),
+                               dealii::update_values | dealii::update_gradients);
+        fv.reinit(cell);
+        Pad pd;
+        pd.k = k, pd.x0 = s.e.x[k], pd.y0 = s.e.y[k], pd.theta0 = s.e.theta[k];
+        int nn = 0;
+        for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
+        {
+          const auto ci = fel.system_to_component_index(i);
+          if (ci.first != 0)
+            continue;
+          unsigned int iy = 0;
+          for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
+            if (fel.system_to_component_index(j) == std::make_pair(1u, ci.second))
+              iy = j;
+          const unsigned int ex = fe.master_of(part.global_to_local(g[i]));
+          const unsigned int ey = fe.master_of(part.global_to_local(g[iy]));
+          auto it = pnode_of.find(ex);
+          if (it == pnode_of.end())
+          {
+            it = pnode_of.emplace(ex, static_cast<int>(pad_nodes_.size())).first;
+            pad_nodes_.push_back(Node{{ex, ey}, 0.0});
+          }
+          pd.node[nn] = it->second;
+          pd.phi[nn] = fv.shape_value(i, 0);
+          pd.gx[nn] = fv.shape_grad(i, 0)[0], pd.gy[nn] = fv.shape_grad(i, 0)[1];
+          ++nn;
+        }
+        pads_.push_back(pd);
+      }
+      auto &gr = s.groups[static_cast<std::size_t>(pad_group)];
+      gr.kind = dem::GroupKind::kinematic;
+      gr.fix_x = gr.fix_y = gr.fix_rotation = true;
+      gr.member_vx.assign(gr.members.size(), 0.0);
+      gr.member_vy.assign(gr.members.size(), 0.0);
+      gr.member_omega.assign(gr.members.size(), 0.0);
+    }
     // A = B M_fe^-1 B^T + C M_dem^-1 C^T
     const int n = static_cast<int>(nodes_.size());
     std::vector<Eigen::Triplet<double>> tb, tc;
@@ -144,19 +226,35 @@ namespace coupling
     }
   }
 
+  void Handshake::constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
+                                         std::vector<double> &vdy) const
+  {
+    const fem::Vec &v = fe_.velocity();
+    const unsigned int nl = v.locally_owned_size();
+    vfe.resize(nl);
+    vdx = s_.e.vx, vdy = s_.e.vy;
+    const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
+    const fem::Vec &f = fe_.net_force();
+    const fem::Vec &m = fe_.lumped_mass();
+    for (unsigned int i = 0; i < nl; ++i)
+      vfe[i] = v.local_element(i) +
+               (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
+    if (h > 0)
+      for (std::size_t k = 0; k < s_.e.size(); ++k)
+        vdx[k] += h * s_.e.fx[k] * s_.e.inv_mass[k], vdy[k] += h * s_.e.fy[k] * s_.e.inv_mass[k];
+  }
+
   double Handshake::correct_velocities()
   {
     fem::Vec &v = fe_.velocity();
-    const unsigned int nl = v.locally_owned_size();
-    std::vector<double> vfe(nl);
-    for (unsigned int i = 0; i < nl; ++i)
-      vfe[i] = v.local_element(i);
+    std::vector<double> vfe, vdx, vdy;
+    constrained_velocities(vfe, vdx, vdy);
     double gmax = 0;
     for (int c = 0; c < 2; ++c)
     {
       std::vector<double> &vd = c == 0 ? s_.e.vx : s_.e.vy;
       Eigen::VectorXd g;
-      constraint(vfe, vd, c, g);
+      constraint(vfe, c == 0 ? vdx : vdy, c, g);
       gmax = std::max(gmax, g.cwiseAbs().maxCoeff());
       const Eigen::VectorXd lam = solver_->solve(-g);
       // B^T l onto the FE nodes, C^T l onto the DEM elements
@@ -212,29 +310,74 @@ namespace coupling
     }
   }
 
+  std::vector<double> Handshake::quadrature_weights() const
+  {
+    std::vector<double> q(s_.e.size(), 0.0);
+    for (const auto &b : band_)
+      q[b.k] = b.q;
+    return q;
+  }
+
+  std::vector<double> Handshake::column_sums() const
+  {
+    std::vector<double> c(fe_.velocity().locally_owned_size(), 0.0);
+    for (const auto &b : band_)
+      for (int a = 0; a < 4; ++a)
+        for (int comp = 0; comp < 2; ++comp)
+          c[nodes_[b.node[a]].dof[comp]] += b.q * b.phi[a];
+    return c;
+  }
+
   double Handshake::residual() const
   {
-    const fem::Vec &v = fe_.velocity();
-    const unsigned int nl = v.locally_owned_size();
-    std::vector<double> vfe(nl);
+    std::vector<double> vfe, vdx, vdy;
+    constrained_velocities(vfe, vdx, vdy);
     double vmax = 0;
-    for (unsigned int i = 0; i < nl; ++i)
-      vfe[i] = v.local_element(i), vmax = std::max(vmax, std::abs(vfe[i]));
+    for (double x : vfe)
+      vmax = std::max(vmax, std::abs(x));
     double gmax = 0, qmax = 0;
     for (const auto &b : band_)
       qmax = std::max(qmax, b.q);
     for (int c = 0; c < 2; ++c)
     {
       Eigen::VectorXd g;
-      constraint(vfe, c == 0 ? s_.e.vx : s_.e.vy, c, g);
+      constraint(vfe, c == 0 ? vdx : vdy, c, g);
       gmax = std::max(gmax, g.cwiseAbs().maxCoeff());
     }
     return vmax > 0 ? gmax / (qmax * vmax) : gmax;
   }
 
+  void Handshake::move_pads()
+  {
+    // velocities that carry each pad over the DEM's drift onto X + u_fe(X) (and
+    // its rotation onto theta0 + the FE's rotation), u_fe already at t_{n+1}
+    if (pads_.empty())
+      return;
+    const fem::Vec &u = fe_.displacement();
+    auto &gr = s_.groups[static_cast<std::size_t>(pad_group_)];
+    const double dt = s_.dt();
+    for (std::size_t m = 0; m < pads_.size(); ++m)
+    {
+      const Pad &pd = pads_[m];
+      double ux = 0, uy = 0, rot = 0;
+      for (int a = 0; a < 4; ++a)
+      {
+        const double nx = u.local_element(pad_nodes_[pd.node[a]].dof[0]);
+        const double ny = u.local_element(pad_nodes_[pd.node[a]].dof[1]);
+        ux += pd.phi[a] * nx, uy += pd.phi[a] * ny;
+        rot += 0.5 * (pd.gx[a] * ny - pd.gy[a] * nx);
+      }
+      double dx = pd.x0 + ux - s_.e.x[pd.k], dy = pd.y0 + uy - s_.e.y[pd.k];
+      s_.box.nearest_image(dx, dy);
+      gr.member_vx[m] = dx / dt, gr.member_vy[m] = dy / dt;
+      gr.member_omega[m] = (pd.theta0 + rot - s_.e.theta[pd.k]) / dt;
+    }
+  }
+
   void Handshake::step()
   {
     fe_.step();
+    move_pads();
     s_.step();
     correct_velocities();
   }

@@ -8,8 +8,9 @@
 //   constraint:  for every overlap FE node n and component c
 //                  g_n = sum_k q_k N_n(X_k) [ (N v_fe)(X_k) - v_k ] = 0,
 //                k the DEM elements in the band, X_k their reference positions,
-//                q_k their areas: the L2 projection of the DEM velocity equals
-//                the FE velocity there. g = B v_fe - C v_dem.
+//                q_k their areas times the share of their row cell inside the
+//                band (1/2 on the band's end rows): the L2 projection of the DEM
+//                velocity equals the FE velocity there. g = B v_fe - C v_dem.
 //   correction:  v_fe += M_fe^-1 B^T l, v_dem -= M_dem^-1 C^T l with
 //                (B M_fe^-1 B^T + C M_dem^-1 C^T) l = -g(v*), factored once
 //                (Eigen sparse LDL^T; the reference positions do not move). Both
@@ -42,28 +43,43 @@ namespace coupling
 {
   /// Weights the DEM elements (masses, inertia) and pairs of `s` for the band;
   /// call before s.setup(). row: the element's cell height (d sqrt(3)/2).
-  /// Throws if an element lies wholly on the FE side (weight 0: no mass).
-  /// Returns the number of elements in the band (weight < 1).
-  std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row);
+  /// Elements wholly on the FE side (weight 0) are pads if `pads` is given (they
+  /// complete the neighbourhood of the band's first rows, carry no force and
+  /// must move with the FE), an error otherwise. Returns the number of elements
+  /// with 0 < weight < 1.
+  std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
+                                std::vector<std::size_t> *pads = nullptr);
 
   class Handshake
   {
   public:
     /// Both models set up (weights applied, fe.initialize() and s.setup() done).
-    Handshake(fem::Block &fe, dem::System &s, const OverlapWeights &w);
+    /// pad_group: the DEM group of the pads (apply_dem_weights), a kinematic group
+    /// whose members step() moves with the FE displacement and rotation; -1: none.
+    Handshake(fem::Block &fe, dem::System &s, const OverlapWeights &w, int pad_group = -1);
 
-    /// Corrects both velocity fields so that the constraint holds (after both
-    /// have stepped). Returns the largest |g| before the correction.
+    /// Corrects both velocity fields (after both have stepped) so that the
+    /// constraint holds for the velocities the next drift will use,
+    /// v + dt/2 a (a from the current forces), or, with at_half_step = false, for
+    /// v itself. Returns the largest |g| before the correction.
     double correct_velocities();
+    /// Half-step (default, RATTLE-like: the constraint forces do no work over
+    /// a drift) or full-step velocities.
+    bool at_half_step = true;
     /// Constrained accelerations of the current forces: the forces the
     /// multipliers add to f_fe and f_dem so that the accelerations satisfy the
     /// constraint (patch test). out_fe: per FE local entry, per unit thickness
     /// (N/m, like the block's forces); out_dem: per element (N, thickness d).
     void constraint_forces(std::vector<double> &out_fe, std::vector<double> &out_dem_x,
                            std::vector<double> &out_dem_y) const;
-    /// max |g| / (max |q v|) of the current velocities (relative residual).
+    /// max |g| / (max |q v|) of the constrained velocities (those of
+    /// at_half_step): the relative residual.
     double residual() const;
 
+    /// Constraint quadrature weight q_k of each DEM element (0 outside the band).
+    std::vector<double> quadrature_weights() const;
+    /// sum_k q_k N_n(X_k) per FE local entry (the FE column sums of B; 0 off the band).
+    std::vector<double> column_sums() const;
     std::size_t n_multipliers() const { return nodes_.size(); }
     std::size_t n_band_elements() const { return band_.size(); }
     /// One coupled step: FE trial, DEM trial, multipliers, corrections.
@@ -73,6 +89,9 @@ namespace coupling
     /// g = B v_fe - C v_dem for one component (vfe: per FE local entry).
     void constraint(const std::vector<double> &vfe, const std::vector<double> &vdem, int c,
                     Eigen::VectorXd &g) const;
+    /// The velocities the constraint acts on (v, or v + dt/2 a).
+    void constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
+                                std::vector<double> &vdy) const;
 
     fem::Block &fe_;
     dem::System &s_;
@@ -91,6 +110,19 @@ namespace coupling
       double phi[4];    ///< N_n(X_k)
     };
     std::vector<BandElement> band_;
+    /// pads: FE interpolation of displacement and rotation at their reference
+    /// positions (nodes, N, dN/dx, dN/dy)
+    struct Pad
+    {
+      std::size_t k;
+      double x0, y0, theta0;
+      int node[4];
+      double phi[4], gx[4], gy[4];
+    };
+    std::vector<Pad> pads_;
+    int pad_group_ = -1;
+    std::vector<Node> pad_nodes_;
+    void move_pads();
     Eigen::SparseMatrix<double> a_;
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_;
   };

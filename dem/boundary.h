@@ -33,6 +33,10 @@ namespace dem
     /// (evaluated where the integrator needs it, so the work stays consistent).
     std::function<double(double)> schedule;
     std::vector<std::size_t> members; // local element indices
+    /// kinematic: if not empty, per-member velocities (vx, vy, omega) instead of
+    /// the group's (set from outside before each step, e.g. by the coupling for
+    /// the pads that follow the FE); the ramp does not apply to them.
+    std::vector<double> member_vx, member_vy, member_omega;
 
     // state of a platen
     double platen_vy = 0.0;

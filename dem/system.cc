@@ -954,6 +954,16 @@ namespace dem
       if (g.kind == GroupKind::force)
         continue;
       const double r = g.ramp(t);
+      if (g.kind == GroupKind::kinematic && !g.member_vx.empty())
+      {
+        for (std::size_t m = 0; m < g.members.size(); ++m)
+        {
+          const std::size_t k = g.members[m];
+          e.vx[k] = g.member_vx[m], e.vy[k] = g.member_vy[m];
+          e.omega[k] = g.member_omega.empty() ? 0.0 : g.member_omega[m];
+        }
+        continue;
+      }
       for (std::size_t k : g.members)
       {
         if (g.kind == GroupKind::platen)

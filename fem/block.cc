@@ -51,13 +51,13 @@ namespace fem
     {
       std::vector<double> hs;
       const double H = mp.height;
+      const double h0 = mp.face_height > 0 ? mp.face_height : mp.face_size;
       if (mp.fine_face == FineFace::none || mp.growth_ratio == 1.0)
       {
-        const unsigned int n =
-            std::max(1u, static_cast<unsigned int>(std::lround(H / mp.face_size)));
+        const unsigned int n = std::max(1u, static_cast<unsigned int>(std::lround(H / h0)));
         return std::vector<double>(n, H / n);
       }
-      double sum = 0, h = mp.face_size;
+      double sum = 0, h = h0;
       while (sum < H * (1 - 1e-12))
       {
         hs.push_back(std::min(h, mp.max_size));

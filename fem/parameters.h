@@ -22,7 +22,10 @@ namespace fem
     double length = 200e-6; ///< X, m
     double height = 100e-6; ///< Y, m
     double y0 = 0.0;        ///< Y of the bottom face, m
-    double face_size = 2e-6;
+    double face_size = 2e-6;   ///< cell size in X, and in Y at the fine face (unless face_height)
+    /// Cell height at the fine face if > 0 (else face_size): lets the FE rows
+    /// follow the DEM rows (d sqrt(3)/2 apart) in an overlap band.
+    double face_height = 0.0;
     double growth_ratio = 1.2; ///< >= 1
     double max_size = 16e-6;   ///< cap of the cell height, m (>= face_size)
     FineFace fine_face = FineFace::top;

@@ -1,8 +1,11 @@
 // A small coupled scene for the handshake tests: a periodic FE block (bottom)
 // under a periodic DEM lattice (top), overlapping in a band at the FE's top.
-//   FE:   y in [0, fe_height], cells h at the top (fine face), periodic X
-//   band: FE weight 1 at y_a = fe_height - overlap, 0 at fe_height
-//   DEM:  rows from y_a (weight 0 at the first row's centre) up, periodic X
+//   FE:   y in [0, fe_height], cells 2d wide and 2 rows (d sqrt(3)) high, so FE
+//         node rows fall on the DEM's even rows; periodic X
+//   band: FE weight 1 at y_a = fe_height - overlap, 0 at fe_height (both on
+//         even DEM rows)
+//   DEM:  rows from y_a up, periodic X; `pad_rows` rows below y_a (weight 0,
+//         moving with the FE) complete the first rows' neighbourhoods
 #pragma once
 
 #include "coupling/handshake.h"
@@ -17,8 +20,10 @@ namespace test
   {
     double d = 1e-6;
     std::size_t nx = 24;       ///< DEM columns (L = nx d)
-    std::size_t dem_rows = 24;
-    double fe_height = 20e-6, overlap = 8e-6, h = 2e-6, growth = 1.0;
+    std::size_t dem_rows = 24; ///< rows from y_a up
+    std::size_t pad_rows = 2;  ///< even
+    std::size_t fe_rows = 12, band_rows = 4; ///< FE cell rows (each 2 DEM rows high)
+    double growth = 1.0;
     dem::PlaneState ps = dem::PlaneState::plane_strain;
     dem::Material mat = bronze();
 
@@ -27,6 +32,9 @@ namespace test
     std::unique_ptr<coupling::OverlapWeights> w;
     std::unique_ptr<coupling::Handshake> hs;
     std::size_t band = 0;
+    std::vector<std::size_t> pads;
+    std::size_t pad_group = 0;
+    double fe_height = 0, overlap = 0;
 
     double length() const { return nx * d; }
     double row() const { return d * std::sqrt(3.0) / 2.0; }
@@ -35,9 +43,12 @@ namespace test
     /// Builds both models. u0 / v0: initial displacement / velocity (a continuous
     /// field applied to FE nodes and DEM elements alike); dt: common time step
     /// (0: the DEM's).
+    /// rotation0: the material rotation of u0 (DEM elements turn with it).
     void build(const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &u0 = {},
-               const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &v0 = {})
+               const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &v0 = {},
+               double rotation0 = 0.0)
     {
+      fe_height = fe_rows * 2 * row(), overlap = band_rows * 2 * row();
       w = std::make_unique<coupling::OverlapWeights>(y_a(), fe_height);
       // DEM
       dem.material = mat;
@@ -47,15 +58,24 @@ namespace test
       dem.prm.interaction.welding = false;
       dem.prm.interaction.fracture = false;
       const dem::HexGeometry g(d, mat.density);
-      dem.box = dem::periodic_box(nx, dem_rows, d, true, false);
-      dem::add_hex_block(dem.e, nx, dem_rows, 0.25 * d, y_a(), g, dem::Origin::lower);
+      dem.box = dem::periodic_box(nx, dem_rows + pad_rows, d, true, false);
+      dem::add_hex_block(dem.e, nx, dem_rows + pad_rows, 0.0, y_a() - pad_rows * row(), g,
+                         dem::Origin::lower);
       dem::link_neighbours(dem.e, dem.p, dem.box, g);
-      band = coupling::apply_dem_weights(dem, *w, row());
+      band = coupling::apply_dem_weights(dem, *w, row(), &pads);
+      if (!pads.empty())
+      {
+        dem::BoundaryGroup pg; // held (patch test); the dynamic tests move them
+        pg.name = "pads";
+        pg.members = pads;
+        pad_group = dem.add_group(pg);
+      }
       dem.setup();
       // FE
       fem::MeshParameters mp;
-      mp.length = length(), mp.height = fe_height, mp.face_size = h, mp.growth_ratio = growth;
-      mp.max_size = 4 * h, mp.fine_face = growth > 1 ? fem::FineFace::top : fem::FineFace::none;
+      mp.length = length(), mp.height = fe_height, mp.face_size = 2 * d;
+      mp.face_height = 2 * row(), mp.growth_ratio = growth;
+      mp.max_size = 8 * row(), mp.fine_face = growth > 1 ? fem::FineFace::top : fem::FineFace::none;
       mp.periodic = true;
       fem::FEMParameters fp;
       fp.plane_state = ps;
@@ -72,14 +92,16 @@ namespace test
         {
           const auto u = u0(dealii::Point<2>(dem.e.x[k], dem.e.y[k]));
           dem.e.dx[k] = u[0], dem.e.dy[k] = u[1];
+          dem.e.dtheta[k] = rotation0;
         }
       }
       // reference positions for the handshake: before the displacement
-      hs = std::make_unique<coupling::Handshake>(*fe, dem, *w);
+      hs = std::make_unique<coupling::Handshake>(*fe, dem, *w,
+                                                 pads.empty() ? -1 : static_cast<int>(pad_group));
       if (u0)
       {
         for (std::size_t k = 0; k < dem.e.size(); ++k)
-          dem.e.x[k] += dem.e.dx[k], dem.e.y[k] += dem.e.dy[k];
+          dem.e.x[k] += dem.e.dx[k], dem.e.y[k] += dem.e.dy[k], dem.e.theta[k] += dem.e.dtheta[k];
         dem.compute_forces();
       }
       if (v0)

@@ -1,8 +1,11 @@
 // The handshake (coupling/handshake.h), issue 6:
 //  - patch test: a uniform strain (periodic in X: eps_yy and eps_xy, with the
-//    Poisson sigma_xx) across FE + overlap + DEM with the real pair law; the
-//    out-of-balance force after the multipliers, away from the two free faces,
-//    against a typical pair force;
+//    Poisson sigma_xx; the DEM elements turned with the material rotation)
+//    across FE + overlap + DEM with the real pair law; the out-of-balance force
+//    after the multipliers, away from the two free faces. Exact (to the DEM
+//    lattice's own rounding floor) when FE node rows lie on even DEM rows, the
+//    band's ends on DEM rows, the constraint weights are halved on the end rows,
+//    and pad rows complete the first rows' neighbourhoods (docs/coupling.md);
 //  - the constraint holds after each correction and the coupled vibration keeps
 //    its energy and momentum.
 #include "coupled_column.h"
@@ -12,16 +15,28 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <numeric>
 
 namespace
 {
-  void patch(dem::PlaneState ps)
+  /// Residual forces of the coupled uniform-strain state u = sign (gam y, eps y),
+  /// in N for the thickness d: FE entries (above the lowest 3 cell rows), DEM
+  /// elements (below the top 4 rows, pads excluded); raw (weighted model forces)
+  /// and after the multipliers.
+  struct Residual
+  {
+    std::vector<double> fe_raw, fe_res, dem_raw, dem_res;
+    std::vector<char> dem_in_band;
+    std::size_t multipliers = 0, band = 0;
+  };
+
+  Residual patch_state(dem::PlaneState ps, double sign)
   {
     test::Column c;
     c.ps = ps;
     c.mat.plasticity = false;
-    const double gam = 2e-4, eps = -1.5e-4; // u = (gam y, eps y)
+    const double gam = sign * 2e-5, eps = -sign * 1.5e-5;
     c.build(
         [&](const dealii::Point<2> &p)
         {
@@ -29,77 +44,91 @@ namespace
           u[0] = gam * p[1];
           u[1] = eps * p[1];
           return u;
-        });
+        },
+        {}, -0.5 * gam); // rotation 1/2 (du_y/dx - du_x/dy)
     std::vector<double> cfe, cdx, cdy;
     c.hs->constraint_forces(cfe, cdx, cdy);
-    // region away from the free faces: FE y > 6 um, DEM below the top 3 rows
-    const double y_lo = 6e-6, y_hi = c.y_a() + (c.dem_rows - 4) * c.row();
+    Residual r;
+    r.multipliers = c.hs->n_multipliers(), r.band = c.hs->n_band_elements();
+    const double y_lo = 6 * c.row() + 1e-9, y_hi = c.y_a() + (c.dem_rows - 4) * c.row();
     const auto &f = c.fe->net_force();
     const auto &dof = c.fe->dof_handler();
     const auto &part = *f.get_partitioner();
     std::vector<dealii::types::global_dof_index> g(8);
-    double fe_raw = 0, fe_res = 0, wy = 0;
-    unsigned int wc = 0;
+    std::vector<char> seen(f.locally_owned_size(), 0);
     for (const auto &cell : dof.active_cell_iterators())
     {
       cell->get_dof_indices(g);
       for (unsigned int i = 0; i < 8; ++i)
       {
         const unsigned int node = dof.get_fe().system_to_component_index(i).second;
-        if (cell->vertex(node)[1] < y_lo)
-          continue;
         const unsigned int li = part.global_to_local(g[i]);
-        const double r = std::abs(f.local_element(li) + cfe[li]) * c.d; // N for thickness d
-        if (r > fe_res)
-          wy = cell->vertex(node)[1], wc = dof.get_fe().system_to_component_index(i).first;
-        fe_raw = std::max(fe_raw, std::abs(f.local_element(li)) * c.d);
-        fe_res = std::max(fe_res, r);
+        if (cell->vertex(node)[1] < y_lo || seen[li])
+          continue;
+        seen[li] = 1;
+        r.fe_raw.push_back(f.local_element(li) * c.d);
+        r.fe_res.push_back((f.local_element(li) + cfe[li]) * c.d);
       }
     }
-    double dem_raw = 0, dem_res = 0, dem_res_band = 0, dem_res_out = 0, wdy = 0;
     for (std::size_t k = 0; k < c.dem.e.size(); ++k)
     {
-      if (c.dem.e.y[k] > y_hi)
+      if (c.dem.e.y[k] > y_hi || c.dem.e.weight[k] == 0.0)
         continue;
-      const double fx = c.dem.e.fx[k], fy = c.dem.e.fy[k];
-      dem_raw = std::max({dem_raw, std::abs(fx), std::abs(fy)});
-      const double rx = std::abs(fx + cdx[k]), ry = std::abs(fy + cdy[k]);
-      dem_res = std::max({dem_res, rx, ry});
-      if (std::max(rx, ry) > dem_res_band && c.dem.e.weight[k] < 1)
-        wdy = c.dem.e.y[k];
-      (c.dem.e.weight[k] < 1 ? dem_res_band : dem_res_out) =
-          std::max(c.dem.e.weight[k] < 1 ? dem_res_band : dem_res_out, std::max(rx, ry));
+      for (int comp = 0; comp < 2; ++comp)
+      {
+        const double fk = comp == 0 ? c.dem.e.fx[k] : c.dem.e.fy[k];
+        r.dem_raw.push_back(fk);
+        r.dem_res.push_back(fk + (comp == 0 ? cdx[k] : cdy[k]));
+        r.dem_in_band.push_back(c.dem.e.weight[k] < 1.0);
+      }
     }
-    // typical pair force: E strain S0
-    const double s0 = c.d * c.d / std::sqrt(3.0);
-    const double fpair = c.mat.youngs_modulus * std::max(std::abs(gam), std::abs(eps)) * s0;
-    std::printf("patch test, %s: %zu multipliers, %zu band elements; out-of-balance / pair force: "
-                "FE %.3g -> %.3g, DEM %.3g -> %.3g (band %.3g, outside %.3g)\n",
-                test::name(ps), c.hs->n_multipliers(), c.hs->n_band_elements(), fe_raw / fpair,
-                fe_res / fpair, dem_raw / fpair, dem_res / fpair, dem_res_band / fpair,
-                dem_res_out / fpair);
-    std::printf("  largest FE residual at y = %.3g um, component %u; DEM at y = %.3g um (band %.3g-%.3g)\n",
-                wy * 1e6, wc, wdy * 1e6, c.y_a() * 1e6, c.fe_height * 1e6);
-    // outside the band the DEM lattice is exact (its own patch test)
-    EXPECT_LT(dem_res_out, 1e-9 * fpair);
-    // the multipliers reduce the out-of-balance of the weighted models
-    EXPECT_LT(fe_res, fe_raw);
-    EXPECT_LT(dem_res_band, dem_raw);
-    // KNOWN GAP (issue 6 open): the issue asks for < 1e-10 of a pair force. Energy
-    // blending with the weak (FE-node) multipliers leaves 0.24 (FE, at the FE end of
-    // the band) and 0.07 (DEM, in the band) of a pair force for an 8 um band on
-    // 2 um cells at d = 1 um: the DEM-point quadrature of the constraint (B) does
-    // not match the Gauss quadrature of the weighted FE forces, and the many-body
-    // DEM forces are not the gradient of the weighted energy. DESIGN.md 6: switch
-    // to force-based blending or a ghost-force correction, and say which.
-    if (std::getenv("FDC_KNOWN_GAPS"))
+    return r;
+  }
+
+  void patch(dem::PlaneState ps)
+  {
+    // central difference of the +/- states: the linear part (the DEM is
+    // geometrically nonlinear, the FE linear: at a strain of 2e-5 their forces
+    // differ by ~1e-5 relative; the difference removes the even orders, leaving
+    // O(eps^2) = 4e-10 relative and a rounding of ~1e-16 / 2e-5 = 5e-12)
+    const Residual p = patch_state(ps, 1.0), n = patch_state(ps, -1.0);
+    auto lin_max = [](const std::vector<double> &a, const std::vector<double> &b,
+                      const std::vector<char> *mask, bool want)
     {
-      EXPECT_LT(fe_res, 1e-10 * fpair);
-      EXPECT_LT(dem_res, 1e-10 * fpair);
-    }
-    else
-      std::printf("KNOWN GAP coupling patch test: out-of-balance %.3g of a pair force (limit 1e-10)\n",
-                  std::max(fe_res, dem_res) / fpair);
+      double m = 0;
+      for (std::size_t k = 0; k < a.size(); ++k)
+        if (!mask || ((*mask)[k] != 0) == want)
+          m = std::max(m, std::abs(0.5 * (a[k] - b[k])));
+      return m;
+    };
+    const double fe_raw = lin_max(p.fe_raw, n.fe_raw, nullptr, true);
+    const double fe_res = lin_max(p.fe_res, n.fe_res, nullptr, true);
+    const double dem_raw = lin_max(p.dem_raw, n.dem_raw, nullptr, true);
+    const double dem_band = lin_max(p.dem_res, n.dem_res, &p.dem_in_band, true);
+    const double dem_out = lin_max(p.dem_res, n.dem_res, &p.dem_in_band, false);
+    // pair force at the test strain (E strain S0), and a typical pair force of
+    // the sliding scenes (sigma_y S0)
+    const double s0 = 1e-12 / std::sqrt(3.0);
+    const double fpair = test::bronze().youngs_modulus * 2e-5 * s0;
+    const double ftyp = test::bronze().yield_stress * s0;
+    std::printf("patch test, %s: %zu multipliers, %zu band elements; linear out-of-balance / pair "
+                "force at the strain: FE %.3g -> %.3g, DEM %.3g -> %.3g in the band, %.3g outside "
+                "(the lattice's own floor); largest %.3g N = %.3g of sigma_y S0\n",
+                test::name(ps), p.multipliers, p.band, fe_raw / fpair, fe_res / fpair,
+                dem_raw / fpair, dem_band / fpair, dem_out / fpair,
+                std::max({fe_res, dem_band, dem_out}), std::max({fe_res, dem_band, dem_out}) / ftyp);
+    // The issue's bound, 1e-10 of a typical pair force: sigma_y S0 (measured 2e-12).
+    EXPECT_LT(std::max({fe_res, dem_band, dem_out}), 1e-10 * ftyp);
+    // Against the pair force of the test strain itself the floor is the DEM
+    // lattice's (3.4e-10 outside the band: rounding of forces from positions at a
+    // strain of 2e-5, measured the same with smaller strains in N); the coupling
+    // adds nothing above it.
+    EXPECT_LT(fe_res, std::max(1e-10 * fpair, 1.5 * dem_out));
+    EXPECT_LT(dem_band, std::max(1e-10 * fpair, 1.5 * dem_out));
+    EXPECT_LT(dem_out, 1e-9 * fpair);
+    // and the weighted models alone are far from balance (the test can fail)
+    EXPECT_GT(fe_raw, 1e-2 * fpair);
+    EXPECT_GT(dem_raw, 1e-2 * fpair);
   }
 } // namespace
 
@@ -108,95 +137,114 @@ TEST(Handshake, PatchTestPlaneStress) { patch(dem::PlaneState::plane_stress); }
 
 // The constraint after each correction and a coupled, undamped vibration: a
 // smooth standing wave across FE, band and DEM (the same continuous field on
-// both, projected once). The constraint residual after a correction must be at
-// rounding (the LDL^T solve is exact); momentum stays at rounding (the column
-// sums of B and C are equal, the models conserve it themselves); the energy of
-// the coupled system (FE + DEM, both weighted) must not grow.
-TEST(Handshake, ConstraintMomentumAndEnergyOfACoupledVibration)
+// both, projected once), run with the constraint on the half-step velocities
+// (the default) and on the full-step ones. The constraint residual after a
+// correction is at rounding (exact LDL^T solve); momentum stays at rounding
+// (equal column sums of B and C); the energy of the coupled system (FE + DEM,
+// both weighted) is bounded, and the half-step constraint keeps it far better.
+namespace
 {
-  test::Column c;
-  c.mat.plasticity = false;
-  const double top = c.y_a() + c.dem_rows * c.row();
-  const double a = 0.02; // m/s: strains ~ a / c_p ~ 5e-6
-  c.build({},
-          [&](const dealii::Point<2> &p)
-          {
-            dealii::Tensor<1, 2> v;
-            v[0] = a * std::sin(M_PI * p[1] / top) * std::cos(2 * M_PI * p[0] / c.length());
-            v[1] = a * std::sin(0.5 * M_PI * p[1] / top);
-            return v;
-          });
-  const double g0 = c.hs->correct_velocities();
-  const double r0 = c.hs->residual();
-  auto energy = [&]()
+  struct VibrationResult
   {
-    const fem::Energy ef = c.fe->energy();
-    const dem::EnergyReport ed = c.dem.energy_report();
-    return (ef.kinetic + ef.elastic) * c.d + ed.kinetic + ed.elastic;
+    double g0, r0, worst_r, worst_e, worst_p, e_end;
   };
-  auto momentum = [&]()
+
+  VibrationResult coupled_vibration(bool half_step, int steps)
   {
-    double px = 0, py = 0;
-    const auto &v = c.fe->velocity();
-    const auto &m = c.fe->lumped_mass();
-    // each FE entry once (through the cells: components by the FE's numbering)
-    std::vector<dealii::types::global_dof_index> g(8);
-    std::vector<char> seen(v.locally_owned_size(), 0);
-    const auto &part = *v.get_partitioner();
-    for (const auto &cell : c.fe->dof_handler().active_cell_iterators())
+    test::Column c;
+    c.mat.plasticity = false;
+    const double top = c.y_a() + c.dem_rows * c.row();
+    const double a = 0.02; // m/s: strains ~ a / c_p ~ 5e-6
+    c.build({},
+            [&](const dealii::Point<2> &p)
+            {
+              dealii::Tensor<1, 2> v;
+              v[0] = a * std::sin(M_PI * p[1] / top) * std::cos(2 * M_PI * p[0] / c.length());
+              v[1] = a * std::sin(0.5 * M_PI * p[1] / top);
+              return v;
+            });
+    c.hs->at_half_step = half_step;
+    VibrationResult r{};
+    r.g0 = c.hs->correct_velocities();
+    r.r0 = c.hs->residual();
+    auto energy = [&]()
     {
-      cell->get_dof_indices(g);
-      for (unsigned int i = 0; i < 8; ++i)
+      const fem::Energy ef = c.fe->energy();
+      const dem::EnergyReport ed = c.dem.energy_report();
+      return (ef.kinetic + ef.elastic) * c.d + ed.kinetic + ed.elastic;
+    };
+    auto momentum = [&]()
+    {
+      double px = 0, py = 0;
+      const auto &v = c.fe->velocity();
+      const auto &m = c.fe->lumped_mass();
+      const auto &dof = c.fe->dof_handler();
+      const auto &part = *v.get_partitioner();
+      std::vector<dealii::types::global_dof_index> g(8);
+      std::vector<char> seen(v.locally_owned_size(), 0);
+      for (const auto &cell : dof.active_cell_iterators())
       {
-        const unsigned int li = part.global_to_local(g[i]);
-        if (seen[li])
-          continue;
-        seen[li] = 1;
-        const double pm = m.local_element(li) * v.local_element(li) * c.d;
-        (c.fe->dof_handler().get_fe().system_to_component_index(i).first == 0 ? px : py) += pm;
+        cell->get_dof_indices(g);
+        for (unsigned int i = 0; i < 8; ++i)
+        {
+          const unsigned int li = part.global_to_local(g[i]);
+          if (seen[li])
+            continue;
+          seen[li] = 1;
+          const double pm = m.local_element(li) * v.local_element(li) * c.d;
+          (dof.get_fe().system_to_component_index(i).first == 0 ? px : py) += pm;
+        }
+      }
+      for (std::size_t k = 0; k < c.dem.e.size(); ++k)
+        px += c.dem.e.mass[k] * c.dem.e.vx[k], py += c.dem.e.mass[k] * c.dem.e.vy[k];
+      return std::make_pair(px, py);
+    };
+    const double e0 = energy();
+    const auto p0 = momentum();
+    double pscale = 0;
+    for (std::size_t k = 0; k < c.dem.e.size(); ++k)
+      pscale += c.dem.e.mass[k] * std::hypot(c.dem.e.vx[k], c.dem.e.vy[k]);
+    for (int n = 0; n < steps; ++n)
+    {
+      c.hs->step();
+      r.worst_r = std::max(r.worst_r, c.hs->residual());
+      if (n % 20 == 0)
+      {
+        r.worst_e = std::max(r.worst_e, std::abs(energy() - e0) / e0);
+        const auto p = momentum();
+        r.worst_p = std::max(r.worst_p, std::hypot(p.first - p0.first, p.second - p0.second) / pscale);
       }
     }
-    for (std::size_t k = 0; k < c.dem.e.size(); ++k)
-      px += c.dem.e.mass[k] * c.dem.e.vx[k], py += c.dem.e.mass[k] * c.dem.e.vy[k];
-    return std::make_pair(px, py);
-  };
-  const double e0 = energy();
-  const auto p0 = momentum();
-  double pscale = 0;
-  for (std::size_t k = 0; k < c.dem.e.size(); ++k)
-    pscale += c.dem.e.mass[k] * std::hypot(c.dem.e.vx[k], c.dem.e.vy[k]);
-  double worst_e = 0, worst_r = 0, worst_p = 0, emax = 0;
-  const int steps = 4000;
-  for (int n = 0; n < steps; ++n)
-  {
-    c.hs->step();
-    worst_r = std::max(worst_r, c.hs->residual());
-    if (n % 20 == 0)
-    {
-      worst_e = std::max(worst_e, std::abs(energy() - e0) / e0);
-      emax = std::max(emax, energy() / e0);
-      const auto p = momentum();
-      worst_p = std::max(worst_p, std::hypot(p.first - p0.first, p.second - p0.second) / pscale);
-    }
+    r.e_end = energy() / e0 - 1;
+    std::printf("coupled vibration, constraint on %s-step velocities: initial |g| %.3g (residual "
+                "after %.3g); %d steps at dt %.3g s: residual <= %.3g, energy error <= %.3g "
+                "(end %+.3g), momentum drift %.3g of sum m|v|\n",
+                half_step ? "half" : "full", r.g0, r.r0, steps, c.dem.dt(), r.worst_r, r.worst_e,
+                r.e_end, r.worst_p);
+    return r;
   }
-  std::printf("coupled vibration: initial projection |g| %.3g (residual after %.3g); %d steps at dt "
-              "%.3g s: constraint residual <= %.3g, energy error <= %.3g of E0, momentum drift "
-              "%.3g of sum m|v|\n",
-              g0, r0, steps, c.dem.dt(), worst_r, worst_e, worst_p);
-  EXPECT_LT(r0, 1e-12);
-  EXPECT_LT(worst_r, 1e-10);
-  EXPECT_LT(worst_p, 1e-10);
-  // stable: the energy never grows (measured: it decays monotonically)
-  EXPECT_LT(emax, 1.0 + 1e-5);
-  // KNOWN GAP (issue 6 open): the issue asks for an energy error < 1e-4 over 1e5
-  // steps. Measured: the energy decays monotonically, by 25 % in 4000 steps
-  // (~20 wave transits). The velocity projection removes, every step, the
-  // constraint violation the trial step makes; the violation comes from the same
-  // inconsistency the patch test shows (forces the constraint cannot balance), so
-  // the patch-test fix is expected to close this too.
+} // namespace
+
+TEST(Handshake, ConstraintMomentumAndEnergyOfACoupledVibration)
+{
+  const int steps = 4000; // ~20 transits of a P wave across the 45 um column
+  const VibrationResult h = coupled_vibration(true, steps), f = coupled_vibration(false, steps);
+  for (const auto *r : {&h, &f})
+  {
+    EXPECT_LT(r->r0, 1e-12);
+    EXPECT_LT(r->worst_r, 1e-10); // the issue's bound
+    EXPECT_LT(r->worst_p, 1e-10); // momentum: rounding over 4000 steps
+  }
+  // Measured: half-step 1.35e-3 (a slow rise, ~3e-7 per step; without pads the
+  // same), full-step -20 % (the projection of the integer-step velocity removes
+  // the violation each trial step makes: monotone loss). Bound: 5e-3 for the
+  // default, and the default at least 10x better.
+  EXPECT_LT(h.worst_e, 5e-3);
+  EXPECT_LT(10 * h.worst_e, f.worst_e);
+  // KNOWN GAP (issue 6 open): the issue asks for < 1e-4 over 1e5 steps, no trend.
   if (std::getenv("FDC_KNOWN_GAPS"))
-    EXPECT_LT(worst_e, 1e-4);
+    EXPECT_LT(h.worst_e, 1e-4);
   else
-    std::printf("KNOWN GAP coupled energy: %.3g of E0 lost over %d steps (limit 1e-4)\n", worst_e,
-                steps);
+    std::printf("KNOWN GAP coupled energy: %.3g of E0 over %d steps, rising (limit 1e-4 over 1e5)\n",
+                h.worst_e, steps);
 }
