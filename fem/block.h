@@ -138,6 +138,8 @@ namespace fem
     Vec &velocity() { return v_; }
     const Vec &velocity() const { return v_; }
     const Vec &displacement() const { return u_; }
+    /// Displacement before the last step (u_n - u_{n-1} = dt v_{n-1/2}).
+    const Vec &previous_displacement() const { return u_old_; }
     /// Lumped (weighted) nodal mass; 0 on periodic slaves (their mass is on the master).
     const Vec &lumped_mass() const { return mass_; }
     /// Ghost exchange and periodic slaves after the owned velocities were changed.

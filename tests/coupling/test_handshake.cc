@@ -146,7 +146,7 @@ namespace
 {
   struct VibrationResult
   {
-    double g0, r0, worst_r, worst_e, worst_p, e_end;
+    double g0, r0, worst_r, worst_e, worst_p, e_end, worst_cd;
   };
 
   VibrationResult coupled_vibration(bool half_step, int steps)
@@ -172,6 +172,29 @@ namespace
       const fem::Energy ef = c.fe->energy();
       const dem::EnergyReport ed = c.dem.energy_report();
       return (ef.kinetic + ef.elastic) * c.d + ed.kinetic + ed.elastic;
+    };
+    // central differences' kinetic energy for both: 1/2 v_{n-1/2} M v_{n+1/2}
+    // (v_{n-1/2}: the last drift; v_{n+1/2} = v_n + dt/2 a_n, the next one)
+    auto energy_cd = [&]()
+    {
+      const fem::Energy ef = c.fe->energy();
+      const dem::EnergyReport ed = c.dem.energy_report();
+      const double dt = c.dem.dt();
+      const auto &u = c.fe->displacement(), &u0 = c.fe->previous_displacement();
+      const auto &v = c.fe->velocity(), &f = c.fe->net_force(), &m = c.fe->lumped_mass();
+      double kf = 0;
+      for (unsigned int i = 0; i < v.locally_owned_size(); ++i)
+        if (m.local_element(i) > 0)
+          kf += 0.5 * m.local_element(i) * (u.local_element(i) - u0.local_element(i)) / dt *
+                (v.local_element(i) + 0.5 * dt * f.local_element(i) / m.local_element(i));
+      double kd = 0;
+      const auto &e = c.dem.e;
+      for (std::size_t k = 0; k < e.size(); ++k)
+        kd += 0.5 * e.mass[k] * (e.dx[k] / dt * (e.vx[k] + 0.5 * dt * e.fx[k] * e.inv_mass[k]) +
+                                 e.dy[k] / dt * (e.vy[k] + 0.5 * dt * e.fy[k] * e.inv_mass[k])) +
+              0.5 * e.inertia[k] * e.dtheta[k] / dt *
+                  (e.omega[k] + 0.5 * dt * e.torque[k] * e.inv_inertia[k]);
+      return kf * c.d + ef.elastic * c.d + kd + ed.elastic;
     };
     auto momentum = [&]()
     {
@@ -204,9 +227,15 @@ namespace
     double pscale = 0;
     for (std::size_t k = 0; k < c.dem.e.size(); ++k)
       pscale += c.dem.e.mass[k] * std::hypot(c.dem.e.vx[k], c.dem.e.vy[k]);
+    double e0cd = 0, worst_cd = 0;
     for (int n = 0; n < steps; ++n)
     {
       c.hs->step();
+      if (n == 0)
+        e0cd = energy_cd();
+      else if (n % 20 == 0)
+        worst_cd = std::max(worst_cd, std::abs(energy_cd() - e0cd) / e0cd);
+
       r.worst_r = std::max(r.worst_r, c.hs->residual());
       if (n % 20 == 0)
       {
@@ -216,11 +245,13 @@ namespace
       }
     }
     r.e_end = energy() / e0 - 1;
+    r.worst_cd = worst_cd;
     std::printf("coupled vibration, constraint on %s-step velocities: initial |g| %.3g (residual "
                 "after %.3g); %d steps at dt %.3g s: residual <= %.3g, energy error <= %.3g "
-                "(end %+.3g), momentum drift %.3g of sum m|v|\n",
+                "(end %+.3g; with central differences' kinetic energy for both %.3g), momentum "
+                "drift %.3g of sum m|v|\n",
                 half_step ? "half" : "full", r.g0, r.r0, steps, c.dem.dt(), r.worst_r, r.worst_e,
-                r.e_end, r.worst_p);
+                r.e_end, r.worst_cd, r.worst_p);
     return r;
   }
 } // namespace
