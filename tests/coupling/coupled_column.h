@@ -43,10 +43,13 @@ namespace test
     /// Builds both models. u0 / v0: initial displacement / velocity (a continuous
     /// field applied to FE nodes and DEM elements alike); dt: common time step
     /// (0: the DEM's).
-    /// rotation0: the material rotation of u0 (DEM elements turn with it).
+    /// rotation0: the material rotation of u0 (DEM elements turn with it); or
+    /// fields rot0 (rotation) and omega0 (its rate) if given.
     void build(const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &u0 = {},
                const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &v0 = {},
-               double rotation0 = 0.0)
+               double rotation0 = 0.0,
+               const std::function<double(const dealii::Point<2> &)> &rot0 = {},
+               const std::function<double(const dealii::Point<2> &)> &omega0 = {})
     {
       fe_height = fe_rows * 2 * row(), overlap = band_rows * 2 * row();
       w = std::make_unique<coupling::OverlapWeights>(y_a(), fe_height);
@@ -92,7 +95,7 @@ namespace test
         {
           const auto u = u0(dealii::Point<2>(dem.e.x[k], dem.e.y[k]));
           dem.e.dx[k] = u[0], dem.e.dy[k] = u[1];
-          dem.e.dtheta[k] = rotation0;
+          dem.e.dtheta[k] = rot0 ? rot0(dealii::Point<2>(dem.e.x[k], dem.e.y[k])) : rotation0;
         }
       }
       // reference positions for the handshake: before the displacement
@@ -107,8 +110,11 @@ namespace test
       if (v0)
         for (std::size_t k = 0; k < dem.e.size(); ++k)
         {
-          const auto v = v0(dealii::Point<2>(dem.e.x[k] - dem.e.dx[k], dem.e.y[k] - dem.e.dy[k]));
+          const dealii::Point<2> X(dem.e.x[k] - dem.e.dx[k], dem.e.y[k] - dem.e.dy[k]);
+          const auto v = v0(X);
           dem.e.vx[k] = v[0], dem.e.vy[k] = v[1];
+          if (omega0)
+            dem.e.omega[k] = omega0(X);
         }
     }
   };

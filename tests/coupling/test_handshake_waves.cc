@@ -1,0 +1,132 @@
+// Wave transmission through the handshake (issue 6, test 2, normal incidence):
+// P and S pulses from the DEM through the overlap band into the FE and from
+// the FE into the DEM. The column is periodic in X (8 d wide: plane waves); the
+// pulse is a Gaussian strain profile of width s, travelling towards the band
+// (u = f(y +- c t), v = +-c f'; DEM elements turned with the material rotation
+// of S waves), started 5 s away from it. When it has passed wholly through the
+// band (and before any reflection from the far free faces can come back), the
+// energy left on the side it came from (2 x kinetic: a travelling pulse carries
+// as much elastic as kinetic energy) is the reflected energy.
+//
+// Bounds (the issue's): reflected energy < 0.1 % for wavelengths >= 8 h and
+// < 1 % for >= 4 h, h the FE cell height in the band (d sqrt(3)). The central
+// wavelength of the Gaussian is taken as 2 pi s.
+#include "coupled_column.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace
+{
+  enum class Wave
+  {
+    P,
+    S
+  };
+
+  double reflected_fraction(Wave wave, bool dem_to_fem, double s, double &lambda_over_h)
+  {
+    test::Column c;
+    c.mat.plasticity = false;
+    c.nx = 8, c.fe_rows = 60, c.band_rows = 4, c.dem_rows = 110;
+    const double row = c.row(), fe_h = c.fe_rows * 2 * row;
+    const double y_b = fe_h, y_a = fe_h - c.band_rows * 2 * row;
+    const double y_c = dem_to_fem ? y_b + 5 * s : y_a - 5 * s;
+    const double M = fem::J2Material(c.mat, c.ps).p_wave_modulus();
+    const double cw = std::sqrt((wave == Wave::P ? M : c.mat.shear_modulus()) / c.mat.density);
+    const double A = 1e-5, dir = dem_to_fem ? 1.0 : -1.0; // u = f(y + dir c t)
+    const int comp = wave == Wave::P ? 1 : 0;
+    auto f = [&](double y)
+    { return A * s * std::sqrt(M_PI / 2) * (1 + std::erf((y - y_c) / (std::sqrt(2.0) * s))); };
+    auto fp = [&](double y) { return A * std::exp(-0.5 * (y - y_c) * (y - y_c) / (s * s)); };
+    auto fpp = [&](double y) { return -(y - y_c) / (s * s) * fp(y); };
+    c.build(
+        [&](const dealii::Point<2> &p)
+        {
+          dealii::Tensor<1, 2> u;
+          u[comp] = f(p[1]);
+          return u;
+        },
+        [&](const dealii::Point<2> &p)
+        {
+          dealii::Tensor<1, 2> v;
+          v[comp] = dir * cw * fp(p[1]);
+          return v;
+        },
+        0.0,
+        // S: rotation -1/2 du_x/dy and its rate
+        [&](const dealii::Point<2> &p) { return wave == Wave::S ? -0.5 * fp(p[1]) : 0.0; },
+        [&](const dealii::Point<2> &p)
+        { return wave == Wave::S ? -0.5 * dir * cw * fpp(p[1]) : 0.0; });
+    c.hs->correct_velocities();
+    const double y_top = y_a + c.dem_rows * row;
+    // energy on the side the pulse came from
+    auto side_energy = [&]()
+    {
+      double ke = 0;
+      if (dem_to_fem)
+      {
+        for (std::size_t k = 0; k < c.dem.e.size(); ++k)
+          if (c.dem.e.weight[k] == 1.0 && c.dem.e.y[k] > y_b + 2 * row)
+            ke += 0.5 * c.dem.e.mass[k] *
+                      (c.dem.e.vx[k] * c.dem.e.vx[k] + c.dem.e.vy[k] * c.dem.e.vy[k]) +
+                  0.5 * c.dem.e.inertia[k] * c.dem.e.omega[k] * c.dem.e.omega[k];
+        return 2 * ke;
+      }
+      const auto &v = c.fe->velocity();
+      const auto &m = c.fe->lumped_mass();
+      const auto &dof = c.fe->dof_handler();
+      const auto &part = *v.get_partitioner();
+      std::vector<dealii::types::global_dof_index> g(8);
+      std::vector<char> seen(v.locally_owned_size(), 0);
+      for (const auto &cell : dof.active_cell_iterators())
+      {
+        cell->get_dof_indices(g);
+        for (unsigned int i = 0; i < 8; ++i)
+        {
+          const unsigned int li = part.global_to_local(g[i]);
+          const unsigned int node = dof.get_fe().system_to_component_index(i).second;
+          if (seen[li] || cell->vertex(node)[1] > y_a - 2 * row)
+            continue;
+          seen[li] = 1;
+          ke += 0.5 * m.local_element(li) * v.local_element(li) * v.local_element(li) * c.d;
+        }
+      }
+      return 2 * ke;
+    };
+    const double e0 = side_energy();
+    // until the pulse is 5 s beyond the band
+    const double t1 = (5 * s + (y_b - y_a) + 5 * s) / cw;
+    // the far faces are out of reach: the DEM top (pulse start or transmitted
+    // pulse) and the FE bottom
+    EXPECT_LT(dem_to_fem ? y_c + 5 * s + cw * t1 : y_b + 5 * s + cw * t1, 2 * y_top - y_c);
+    EXPECT_LT(cw * t1, dem_to_fem ? 2 * y_a : 2 * (y_c - 5 * s) + cw * t1);
+    while (c.dem.time < t1)
+      c.hs->step();
+    const double er = side_energy();
+    lambda_over_h = 2 * M_PI * s / (2 * row);
+    std::printf("%s pulse %s, normal incidence, %s: s %.2g um (lambda ~ 2 pi s = %.3g h), %zu "
+                "steps: reflected energy %.3g of the incident\n",
+                wave == Wave::P ? "P" : "S", dem_to_fem ? "DEM -> FE" : "FE -> DEM",
+                test::name(c.ps), s * 1e6, lambda_over_h, c.dem.step_count, er / e0);
+    return er / e0;
+  }
+
+  void check(Wave wave, bool dem_to_fem)
+  {
+    double l_long, l_mid;
+    const double r_long = reflected_fraction(wave, dem_to_fem, 2.5e-6, l_long); // ~9 h
+    const double r_mid = reflected_fraction(wave, dem_to_fem, 1.2e-6, l_mid);  // ~4.4 h
+    ASSERT_GE(l_long, 8.0);
+    ASSERT_GE(l_mid, 4.0);
+    EXPECT_LT(r_long, 1e-3);
+    EXPECT_LT(r_mid, 1e-2);
+  }
+} // namespace
+
+TEST(HandshakeWaves, PDemToFemNormalIncidence) { check(Wave::P, true); }
+TEST(HandshakeWaves, PFemToDemNormalIncidence) { check(Wave::P, false); }
+TEST(HandshakeWaves, SDemToFemNormalIncidence) { check(Wave::S, true); }
+TEST(HandshakeWaves, SFemToDemNormalIncidence) { check(Wave::S, false); }
