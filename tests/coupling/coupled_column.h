@@ -24,6 +24,8 @@ namespace test
     std::size_t pad_rows = 2;  ///< even
     std::size_t fe_rows = 12, band_rows = 4; ///< FE cell rows (each 2 DEM rows high)
     double growth = 1.0;
+    coupling::WeightShape shape = coupling::WeightShape::linear;
+    double dt_factor = 0.2; ///< DEM time step factor (of d / c_p); the FE uses the same dt
     dem::PlaneState ps = dem::PlaneState::plane_strain;
     dem::Material mat = bronze();
 
@@ -52,11 +54,12 @@ namespace test
                const std::function<double(const dealii::Point<2> &)> &omega0 = {})
     {
       fe_height = fe_rows * 2 * row(), overlap = band_rows * 2 * row();
-      w = std::make_unique<coupling::OverlapWeights>(y_a(), fe_height);
+      w = std::make_unique<coupling::OverlapWeights>(y_a(), fe_height, shape);
       // DEM
       dem.material = mat;
       dem.prm.plane_state = ps;
       dem.prm.element_size = d;
+      dem.prm.time_step_factor = dt_factor;
       dem.prm.interaction.contacts = false;
       dem.prm.interaction.welding = false;
       dem.prm.interaction.fracture = false;
