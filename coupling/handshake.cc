@@ -249,6 +249,8 @@ namespace coupling
     fem::Vec &v = fe_.velocity();
     std::vector<double> vfe, vdx, vdy;
     constrained_velocities(vfe, vdx, vdy);
+    if (fine_damping > 0)
+      damp_fluctuations(vfe, vdx, vdy);
     double gmax = 0;
     for (int c = 0; c < 2; ++c)
     {
@@ -273,6 +275,52 @@ namespace coupling
     }
     fe_.velocity_changed();
     return gmax;
+  }
+
+  void Handshake::damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
+                                    std::vector<double> &vdy)
+  {
+    fe_dv_.assign(vfe.size(), 0.0);
+    std::vector<double> &vfe_mut_ = vfe;
+    // on the constrained (half-step) velocities and, by the same change, on the
+    // integer-step ones the next half kick starts from
+    const double dt = s_.dt();
+    for (const auto &b : band_)
+    {
+      const std::size_t k = b.k;
+      double ux = 0, uy = 0;
+      for (int a = 0; a < 4; ++a)
+        ux += b.phi[a] * vfe[nodes_[b.node[a]].dof[0]], uy += b.phi[a] * vfe[nodes_[b.node[a]].dof[1]];
+      const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
+      const double dx = -f * (vdx[k] - ux), dy = -f * (vdy[k] - uy);
+      const double m = s_.e.mass[k];
+      damping_work_ += 0.5 * m * (vdx[k] * vdx[k] + vdy[k] * vdy[k]) -
+                       0.5 * m * ((vdx[k] + dx) * (vdx[k] + dx) + (vdy[k] + dy) * (vdy[k] + dy));
+      vdx[k] += dx, vdy[k] += dy;
+      s_.e.vx[k] += dx, s_.e.vy[k] += dy;
+      // the momentum the element lost goes to the FE nodes of its cell (shares
+      // N_n, which sum to 1): the damping is internal, momentum is conserved
+      for (int a = 0; a < 4; ++a)
+      {
+        const Node &nd = nodes_[b.node[a]];
+        const double sx = -b.phi[a] * m * dx * nd.inv_mass, sy = -b.phi[a] * m * dy * nd.inv_mass;
+        fe_dv_[nd.dof[0]] += sx, fe_dv_[nd.dof[1]] += sy;
+      }
+    }
+    // apply the FE share to the constrained copies and to the FE velocities
+    fem::Vec &v = fe_.velocity();
+    const fem::Vec &mass = fe_.lumped_mass();
+    const double t = s_.prm.element_size; // FE masses per unit thickness
+    for (std::size_t i = 0; i < fe_dv_.size(); ++i)
+      if (fe_dv_[i] != 0.0)
+      {
+        const double m = mass.local_element(static_cast<unsigned int>(i)) * t;
+        const double v0 = vfe_mut_[i], v1 = v0 + fe_dv_[i];
+        damping_work_ -= 0.5 * m * (v1 * v1 - v0 * v0); // the FE's gain
+        vfe_mut_[i] = v1;
+        v.local_element(static_cast<unsigned int>(i)) += fe_dv_[i];
+        fe_dv_[i] = 0.0;
+      }
   }
 
   void Handshake::constraint_forces(std::vector<double> &out_fe, std::vector<double> &out_dem_x,

@@ -66,6 +66,13 @@ namespace coupling
     /// Half-step (default, RATTLE-like: the constraint forces do no work over
     /// a drift) or full-step velocities.
     bool at_half_step = true;
+    /// Fine-fluctuation damping (DESIGN.md 6), rate in 1/s at the FE end of the
+    /// band, ramped by the FE weight: the DEM band velocities minus the FE
+    /// velocity at the element decay as exp(-rate w dt) before the constraint.
+    /// Motion the mesh carries (the FE interpolation) is untouched. 0: off.
+    double fine_damping = 0.0;
+    /// Energy the fine-fluctuation damping has removed (J, thickness d).
+    double damping_work() const { return damping_work_; }
     /// Constrained accelerations of the current forces: the forces the
     /// multipliers add to f_fe and f_dem so that the accelerations satisfy the
     /// constraint (patch test). out_fe: per FE local entry, per unit thickness
@@ -123,6 +130,10 @@ namespace coupling
     int pad_group_ = -1;
     std::vector<Node> pad_nodes_;
     void move_pads();
+    void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
+                           std::vector<double> &vdy);
+    std::vector<double> fe_dv_;
+    double damping_work_ = 0.0;
     Eigen::SparseMatrix<double> a_;
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_;
   };

@@ -146,10 +146,10 @@ namespace
 {
   struct VibrationResult
   {
-    double g0, r0, worst_r, worst_e, worst_p, e_end, worst_cd;
+    double g0, r0, worst_r, worst_e, worst_p, e_end, worst_cd, e_max, damped;
   };
 
-  VibrationResult coupled_vibration(bool half_step, int steps)
+  VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -164,6 +164,7 @@ namespace
               return v;
             });
     c.hs->at_half_step = half_step;
+    c.hs->fine_damping = fine_damping;
     VibrationResult r{};
     r.g0 = c.hs->correct_velocities();
     r.r0 = c.hs->residual();
@@ -240,18 +241,20 @@ namespace
       if (n % 20 == 0)
       {
         r.worst_e = std::max(r.worst_e, std::abs(energy() - e0) / e0);
+        r.e_max = std::max(r.e_max, energy() / e0 - 1);
         const auto p = momentum();
         r.worst_p = std::max(r.worst_p, std::hypot(p.first - p0.first, p.second - p0.second) / pscale);
       }
     }
     r.e_end = energy() / e0 - 1;
+    r.damped = c.hs->damping_work() / e0;
     r.worst_cd = worst_cd;
-    std::printf("coupled vibration, constraint on %s-step velocities: initial |g| %.3g (residual "
-                "after %.3g); %d steps at dt %.3g s: residual <= %.3g, energy error <= %.3g "
-                "(end %+.3g; with central differences' kinetic energy for both %.3g), momentum "
-                "drift %.3g of sum m|v|\n",
-                half_step ? "half" : "full", r.g0, r.r0, steps, c.dem.dt(), r.worst_r, r.worst_e,
-                r.e_end, r.worst_cd, r.worst_p);
+    std::printf("coupled vibration, constraint on %s-step velocities, fine damping %.3g 1/s: "
+                "initial |g| %.3g (residual after %.3g); %d steps at dt %.3g s: residual <= %.3g, "
+                "energy error <= %.3g (end %+.3g, max %+.3g; with central differences' kinetic "
+                "energy for both %.3g; damped %.3g), momentum drift %.3g of sum m|v|\n",
+                half_step ? "half" : "full", fine_damping, r.g0, r.r0, steps, c.dem.dt(), r.worst_r,
+                r.worst_e, r.e_end, r.e_max, r.worst_cd, r.damped, r.worst_p);
     return r;
   }
 } // namespace
@@ -278,4 +281,21 @@ TEST(Handshake, ConstraintMomentumAndEnergyOfACoupledVibration)
   else
     std::printf("KNOWN GAP coupled energy: %.3g of E0 over %d steps, rising (limit 1e-4 over 1e5)\n",
                 h.worst_e, steps);
+}
+
+// Fine-fluctuation damping (DESIGN.md 6): on the same vibration it must stop
+// the slow energy rise of the undamped coupling, conserve momentum, and leave
+// the smooth standing wave (what the mesh carries) nearly untouched.
+TEST(Handshake, FineFluctuationDampingStopsTheEnergyRise)
+{
+  const int steps = 4000;
+  const VibrationResult u = coupled_vibration(true, steps, 0.0);
+  const VibrationResult d = coupled_vibration(true, steps, 1e9);
+  EXPECT_LT(d.worst_r, 1e-10);
+  EXPECT_LT(d.worst_p, 1e-10); // internal: the momentum taken from the DEM goes to the FE
+  // measured: undamped +1.35e-3 at the end (rising); damped at 1e9 1/s (4 % of
+  // the DEM step's rate) at most +1.5e-4 early, -1.3e-3 at the end
+  EXPECT_LT(d.e_end, 0.0);
+  EXPECT_LT(d.e_max, 0.2 * u.e_max);
+  EXPECT_GT(d.e_end, -5e-3); // the smooth wave itself is hardly touched
 }

@@ -26,7 +26,8 @@ namespace
     S
   };
 
-  double reflected_fraction(Wave wave, bool dem_to_fem, double s, double &lambda_over_h)
+  double reflected_fraction(Wave wave, bool dem_to_fem, double s, double &lambda_over_h,
+                            double fine_damping = 0.0, double *lost = nullptr)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -60,7 +61,15 @@ namespace
         [&](const dealii::Point<2> &p) { return wave == Wave::S ? -0.5 * fp(p[1]) : 0.0; },
         [&](const dealii::Point<2> &p)
         { return wave == Wave::S ? -0.5 * dir * cw * fpp(p[1]) : 0.0; });
+    c.hs->fine_damping = fine_damping;
     c.hs->correct_velocities();
+    auto total = [&]()
+    {
+      const fem::Energy ef = c.fe->energy();
+      const dem::EnergyReport ed = c.dem.energy_report();
+      return (ef.kinetic + ef.elastic) * c.d + ed.kinetic + ed.elastic;
+    };
+    const double et0 = total();
     const double y_top = y_a + c.dem_rows * row;
     // energy on the side the pulse came from
     auto side_energy = [&]()
@@ -106,11 +115,15 @@ namespace
     while (c.dem.time < t1)
       c.hs->step();
     const double er = side_energy();
+    if (lost)
+      *lost = 1.0 - total() / et0;
     lambda_over_h = 2 * M_PI * s / (2 * row);
     std::printf("%s pulse %s, normal incidence, %s: s %.2g um (lambda ~ 2 pi s = %.3g h), %zu "
-                "steps: reflected energy %.3g of the incident\n",
+                "steps, fine damping %.3g 1/s: reflected energy %.3g of the incident, total energy "
+                "change %+.3g\n",
                 wave == Wave::P ? "P" : "S", dem_to_fem ? "DEM -> FE" : "FE -> DEM",
-                test::name(c.ps), s * 1e6, lambda_over_h, c.dem.step_count, er / e0);
+                test::name(c.ps), s * 1e6, lambda_over_h, c.dem.step_count, fine_damping, er / e0,
+                total() / et0 - 1);
     return er / e0;
   }
 
@@ -130,3 +143,23 @@ TEST(HandshakeWaves, PDemToFemNormalIncidence) { check(Wave::P, true); }
 TEST(HandshakeWaves, PFemToDemNormalIncidence) { check(Wave::P, false); }
 TEST(HandshakeWaves, SDemToFemNormalIncidence) { check(Wave::S, true); }
 TEST(HandshakeWaves, SFemToDemNormalIncidence) { check(Wave::S, false); }
+
+// With the fine-fluctuation damping on, a long pulse (2 pi s = 9 h) crossing the
+// band loses < 0.1 % of its energy to the damping (the bound), and
+// reflects no more. The loss is the change of the total energy against the
+// same run undamped: the total itself moves by +-0.6 % as the pulse passes from
+// one model to the other (the models' energies of the same pulse differ by
+// about that, measured undamped), which is not the damping's.
+TEST(HandshakeWaves, FineDampingSparesLongWaves)
+{
+  for (Wave w : {Wave::P, Wave::S})
+    for (bool down : {true, false})
+    {
+      double l, lost_d = 0, lost_u = 0;
+      const double r = reflected_fraction(w, down, 2.5e-6, l, 1e9, &lost_d);
+      reflected_fraction(w, down, 2.5e-6, l, 0.0, &lost_u);
+      std::printf("  damping loss %.3g of the pulse's energy\n", lost_d - lost_u);
+      EXPECT_LT(std::abs(lost_d - lost_u), 1e-3);
+      EXPECT_LT(r, 1e-3);
+    }
+}
