@@ -108,6 +108,27 @@ namespace
     std::printf("  files: %s, %s/summary.json\n", csv.c_str(), out.directory.c_str());
     return 0;
   }
+  /// The fitted material of a tension / compression run (DEM or FEM).
+  void print_material_summary(const dem::SpecimenSummary &s, const dem::Material &mat, bool pe,
+                              const char *measured_on, const char *unit)
+  {
+    std::printf("\nsummary (interior %s; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g MPa)\n",
+                measured_on, mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
+                mat.hardening_modulus / 1e6);
+    if (pe)
+      std::printf("  plane-strain modulus %.4g GPa, in-plane Poisson ratio %.4f\n",
+                  s.plane_strain_modulus / 1e9, s.in_plane_poisson_ratio);
+    std::printf("  Young's modulus      %.4g GPa\n  Poisson ratio        %.4f\n"
+                "  yield stress (0.2 %%) %.4g MPa\n  hardening modulus    %.4g MPa "
+                "(equivalent stress vs eps_p: %.4g MPa)\n  plastic lateral ratio %.4f\n"
+                "  energy balance error %.3g of the work\n"
+                "  %zu %s, %zu steps, %.2f s, %.3g %s-steps/s\n",
+                s.youngs_modulus / 1e9, s.poisson_ratio, s.yield_stress / 1e6,
+                s.hardening_modulus / 1e6, s.equivalent_hardening_modulus / 1e6,
+                s.plastic_lateral_ratio, s.energy_balance_error, s.elements, measured_on, s.steps,
+                s.wall_s, s.element_steps_per_s, unit);
+  }
+
   int fe_specimen(const dem::Material &mat, const dem::DEMParameters &dem_prm,
                   const fem::FEMParameters &fp, const fem::FESpecimenParameters &fs,
                   const dem::SpecimenParameters &sp, const app::OutputParameters &out)
@@ -148,21 +169,7 @@ namespace
     dem::write_file_atomic(out.directory + "/summary.json",
                            fem::fe_specimen_summary_json(res.summary, mat, dem_prm, fp, fs, sp,
                                                          cell));
-    const auto &s = res.summary;
-    std::printf("\nsummary (interior cells; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g "
-                "MPa)\n",
-                mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
-                mat.hardening_modulus / 1e6);
-    if (pe)
-      std::printf("  plane-strain modulus %.4g GPa, in-plane Poisson ratio %.4f\n",
-                  s.plane_strain_modulus / 1e9, s.in_plane_poisson_ratio);
-    std::printf("  Young's modulus      %.4g GPa\n  Poisson ratio        %.4f\n"
-                "  yield stress (0.2 %%) %.4g MPa\n  hardening modulus    %.4g MPa\n"
-                "  energy balance error %.3g of the work\n"
-                "  %zu cells, %zu steps, %.2f s, %.3g cell-steps/s\n",
-                s.youngs_modulus / 1e9, s.poisson_ratio, s.yield_stress / 1e6,
-                s.hardening_modulus / 1e6, s.energy_balance_error, s.elements, s.steps, s.wall_s,
-                s.element_steps_per_s);
+    print_material_summary(res.summary, mat, pe, "cells", "cell");
     if (out.picture)
     {
       const std::string csv = out.directory + "/stress_strain.csv";
@@ -255,22 +262,7 @@ int main(int argc, char **argv)
     dem::write_file_atomic(out.directory + "/summary.json",
                            dem::specimen_summary_json(res.summary, mat, dem_prm, sp));
     const auto &s = res.summary;
-    std::printf(
-        "\nsummary (interior elements; input E %.4g GPa, nu %.4g, sigma_y %.4g MPa, H %.4g MPa)\n",
-        mat.youngs_modulus / 1e9, mat.poisson_ratio, mat.yield_stress / 1e6,
-        mat.hardening_modulus / 1e6);
-    if (pe)
-      std::printf("  plane-strain modulus %.4g GPa, in-plane Poisson ratio %.4f\n",
-                  s.plane_strain_modulus / 1e9, s.in_plane_poisson_ratio);
-    std::printf("  Young's modulus      %.4g GPa\n  Poisson ratio        %.4f\n"
-                "  yield stress (0.2 %%) %.4g MPa\n  hardening modulus    %.4g MPa "
-                "(equivalent stress vs eps_p: %.4g MPa)\n  plastic lateral ratio %.4f\n"
-                "  energy balance error %.3g of the work\n"
-                "  %zu elements, %zu steps, %.2f s, %.3g element-steps/s\n",
-                s.youngs_modulus / 1e9, s.poisson_ratio, s.yield_stress / 1e6,
-                s.hardening_modulus / 1e6, s.equivalent_hardening_modulus / 1e6,
-                s.plastic_lateral_ratio, s.energy_balance_error, s.elements, s.steps, s.wall_s,
-                s.element_steps_per_s);
+    print_material_summary(s, mat, pe, "elements", "element");
     if (sp.to_failure)
       std::printf("  %s at platen strain %.4f: ultimate stress %.4g MPa at %.4f, %d pieces, "
                   "plastic work at fracture onset %.4g MJ/m^3, pairs broken %zu (started %zu), "

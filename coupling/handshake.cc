@@ -10,6 +10,56 @@
 
 namespace coupling
 {
+  namespace
+  {
+    /// The FE cell around (x, y) and, for each of its nodes, the local x and y
+    /// entries (periodic masters), N and its gradient there. skip_zero: leave
+    /// out nodes with N = 0 (a point on a face: the nodes across it).
+    struct Located
+    {
+      int n = 0;
+      unsigned int ex[4], ey[4];
+      double phi[4], gx[4], gy[4];
+    };
+    Located locate(const fem::Block &fe, const dem::Box &box, double x, double y,
+                   bool skip_zero, const char *what)
+    {
+      const auto &dof = fe.dof_handler();
+      const auto &fel = dof.get_fe();
+      const auto &part = *fe.velocity().get_partitioner();
+      if (box.periodic_x && box.lx > 0)
+        x -= box.lx * std::floor(x / box.lx);
+      const auto found =
+          dealii::GridTools::find_active_cell_around_point(fe.mapping(), dof, dealii::Point<2>(x, y));
+      if (found.first.state() != dealii::IteratorState::valid)
+        throw std::invalid_argument(std::string("coupling::Handshake: ") + what +
+                                    " lies outside the FE block");
+      std::vector<dealii::types::global_dof_index> g(fel.dofs_per_cell);
+      found.first->get_dof_indices(g);
+      dealii::FEValues<2> fv(fe.mapping(), fel,
+                             dealii::Quadrature<2>(std::vector<dealii::Point<2>>{found.second}),
+                             dealii::update_values | dealii::update_gradients);
+      fv.reinit(found.first);
+      Located l;
+      for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
+      {
+        const auto ci = fel.system_to_component_index(i);
+        if (ci.first != 0 || (skip_zero && std::abs(fv.shape_value(i, 0)) < 1e-12))
+          continue;
+        unsigned int iy = 0;
+        for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
+          if (fel.system_to_component_index(j) == std::make_pair(1u, ci.second))
+            iy = j;
+        l.ex[l.n] = fe.master_of(part.global_to_local(g[i]));
+        l.ey[l.n] = fe.master_of(part.global_to_local(g[iy]));
+        l.phi[l.n] = fv.shape_value(i, 0);
+        l.gx[l.n] = fv.shape_grad(i, 0)[0], l.gy[l.n] = fv.shape_grad(i, 0)[1];
+        ++l.n;
+      }
+      return l;
+    }
+  } // namespace
+
   std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
                                 std::vector<std::size_t> *pads)
   {
@@ -57,12 +107,7 @@ namespace coupling
     if (dealii::Utilities::MPI::n_mpi_processes(fe.communicator()) != 1)
       throw std::invalid_argument("coupling::Handshake: the coupled model runs on one MPI rank "
                                   "for now (the DEM is not distributed)");
-    const auto &dof = fe.dof_handler();
-    const auto &fel = dof.get_fe();
-    const auto &part = *fe.velocity().get_partitioner();
-    double lx = s.box.lx;
     std::map<unsigned int, int> node_of; // master x entry -> node
-    std::vector<dealii::types::global_dof_index> g(fel.dofs_per_cell);
     // constraint quadrature: an element's area times the share of its row cell
     // inside the band (1/2 for the rows on the band's ends), so that the sum over
     // the band's elements integrates bilinear FE functions over the band exactly
@@ -75,52 +120,33 @@ namespace coupling
       const double share = c1 > c0 ? (c1 - c0) / row : 0.0;
       if (!(share > 1e-12) || s.e.weight[k] == 0.0)
         continue;
-      double x = s.e.x[k], y = s.e.y[k];
-      if (s.box.periodic_x && lx > 0)
-        x -= lx * std::floor(x / lx);
-      const auto found = dealii::GridTools::find_active_cell_around_point(
-          fe.mapping(), dof, dealii::Point<2>(x, y));
-      if (found.first.state() != dealii::IteratorState::valid)
-        throw std::invalid_argument("coupling::Handshake: a DEM element of the overlap band lies "
-                                    "outside the FE block");
-      const auto cell = found.first;
-      cell->get_dof_indices(g);
+      const Located l = locate(fe, s.box, s.e.x[k], s.e.y[k], true, "a DEM element of the band");
       BandElement b;
       b.k = k;
       b.q = s.e.volume0[k] * share;
-      int nn = 0;
-      for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
+      for (int a = 0; a < 4; ++a)
       {
-        const auto ci = fel.system_to_component_index(i);
-        // only the nodes whose shape function is nonzero at the point (a point on
-        // a cell face gives exact zeros to the nodes across it; rounding leaves ~1e-17)
-        if (ci.first != 0 || std::abs(fel.shape_value(i, found.second)) < 1e-12)
+        if (a >= l.n)
+        {
+          b.node[a] = b.node[0], b.phi[a] = 0.0;
           continue;
-        unsigned int iy = 0;
-        for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
-          if (fel.system_to_component_index(j) == std::make_pair(1u, ci.second))
-            iy = j;
-        const unsigned int lx_e = fe.master_of(part.global_to_local(g[i]));
-        const unsigned int ly_e = fe.master_of(part.global_to_local(g[iy]));
-        auto it = node_of.find(lx_e);
+        }
+        auto it = node_of.find(l.ex[a]);
         if (it == node_of.end())
         {
           // FE masses are per unit thickness, the DEM's for the thickness d
-          const double m = fe.lumped_mass().local_element(lx_e) * s.prm.element_size;
+          const double m = fe.lumped_mass().local_element(l.ex[a]) * s.prm.element_size;
           if (!(m > 0))
             throw std::logic_error("coupling::Handshake: an overlap FE node without mass");
-          if (fe.is_prescribed(lx_e) || fe.is_prescribed(ly_e))
+          if (fe.is_prescribed(l.ex[a]) || fe.is_prescribed(l.ey[a]))
             throw std::invalid_argument("coupling::Handshake: a prescribed FE node lies in the "
                                         "overlap band");
-          it = node_of.emplace(lx_e, static_cast<int>(nodes_.size())).first;
-          nodes_.push_back(Node{{lx_e, ly_e}, 1.0 / m});
+          it = node_of.emplace(l.ex[a], static_cast<int>(nodes_.size())).first;
+          nodes_.push_back(Node{{l.ex[a], l.ey[a]}, 1.0 / m});
         }
-        b.node[nn] = it->second;
-        b.phi[nn] = fel.shape_value(i, found.second);
-        ++nn;
+        b.node[a] = it->second;
+        b.phi[a] = l.phi[a];
       }
-      for (; nn < 4; ++nn)
-        b.node[nn] = b.node[0], b.phi[nn] = 0.0;
       band_.push_back(b);
     }
     if (band_.empty())
@@ -132,43 +158,19 @@ namespace coupling
       std::map<unsigned int, int> pnode_of;
       for (std::size_t k : grp.members)
       {
-        double x = s.e.x[k];
-        if (s.box.periodic_x && lx > 0)
-          x -= lx * std::floor(x / lx);
-        const auto found = dealii::GridTools::find_active_cell_around_point(
-            fe.mapping(), dof, dealii::Point<2>(x, s.e.y[k]));
-        if (found.first.state() != dealii::IteratorState::valid)
-          throw std::invalid_argument("coupling::Handshake: a pad element lies outside the FE block");
-        const auto cell = found.first;
-        cell->get_dof_indices(g);
-        dealii::FEValues<2> fv(fe.mapping(), fel,
-                               dealii::Quadrature<2>(std::vector<dealii::Point<2>>{found.second}),
-                               dealii::update_values | dealii::update_gradients);
-        fv.reinit(cell);
+        const Located l = locate(fe, s.box, s.e.x[k], s.e.y[k], false, "a pad element");
         Pad pd;
         pd.k = k, pd.x0 = s.e.x[k], pd.y0 = s.e.y[k], pd.theta0 = s.e.theta[k];
-        int nn = 0;
-        for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
+        for (int a = 0; a < 4; ++a)
         {
-          const auto ci = fel.system_to_component_index(i);
-          if (ci.first != 0)
-            continue;
-          unsigned int iy = 0;
-          for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
-            if (fel.system_to_component_index(j) == std::make_pair(1u, ci.second))
-              iy = j;
-          const unsigned int ex = fe.master_of(part.global_to_local(g[i]));
-          const unsigned int ey = fe.master_of(part.global_to_local(g[iy]));
-          auto it = pnode_of.find(ex);
+          auto it = pnode_of.find(l.ex[a]);
           if (it == pnode_of.end())
           {
-            it = pnode_of.emplace(ex, static_cast<int>(pad_nodes_.size())).first;
-            pad_nodes_.push_back(Node{{ex, ey}, 0.0});
+            it = pnode_of.emplace(l.ex[a], static_cast<int>(pad_nodes_.size())).first;
+            pad_nodes_.push_back(Node{{l.ex[a], l.ey[a]}, 0.0});
           }
-          pd.node[nn] = it->second;
-          pd.phi[nn] = fv.shape_value(i, 0);
-          pd.gx[nn] = fv.shape_grad(i, 0)[0], pd.gy[nn] = fv.shape_grad(i, 0)[1];
-          ++nn;
+          pd.node[a] = it->second;
+          pd.phi[a] = l.phi[a], pd.gx[a] = l.gx[a], pd.gy[a] = l.gy[a];
         }
         pads_.push_back(pd);
       }
@@ -181,7 +183,7 @@ namespace coupling
     }
     // A = B M_fe^-1 B^T + C M_dem^-1 C^T
     const int n = static_cast<int>(nodes_.size());
-    std::vector<Eigen::Triplet<double>> tb, tc;
+    std::vector<Eigen::Triplet<double>> tb;
     for (const auto &b : band_)
       for (int a = 0; a < 4; ++a)
       {

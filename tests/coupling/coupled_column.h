@@ -16,6 +16,32 @@
 
 namespace test
 {
+  /// Calls f(local entry, component, node position) once for every FE entry of
+  /// the block's locally owned cells.
+  template <typename F>
+  void for_each_fe_entry(const fem::Block &b, F &&f)
+  {
+    const auto &dof = b.dof_handler();
+    const auto &part = *b.velocity().get_partitioner();
+    std::vector<dealii::types::global_dof_index> g(dof.get_fe().dofs_per_cell);
+    std::vector<char> seen(part.locally_owned_size() + part.n_ghost_indices(), 0);
+    for (const auto &cell : dof.active_cell_iterators())
+    {
+      if (!cell->is_locally_owned())
+        continue;
+      cell->get_dof_indices(g);
+      for (unsigned int i = 0; i < g.size(); ++i)
+      {
+        const unsigned int li = part.global_to_local(g[i]);
+        if (seen[li])
+          continue;
+        seen[li] = 1;
+        const auto ci = dof.get_fe().system_to_component_index(i);
+        f(li, ci.first, cell->vertex(ci.second));
+      }
+    }
+  }
+
   struct Column
   {
     double d = 1e-6;

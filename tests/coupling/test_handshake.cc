@@ -202,23 +202,12 @@ namespace
       double px = 0, py = 0;
       const auto &v = c.fe->velocity();
       const auto &m = c.fe->lumped_mass();
-      const auto &dof = c.fe->dof_handler();
-      const auto &part = *v.get_partitioner();
-      std::vector<dealii::types::global_dof_index> g(8);
-      std::vector<char> seen(v.locally_owned_size(), 0);
-      for (const auto &cell : dof.active_cell_iterators())
-      {
-        cell->get_dof_indices(g);
-        for (unsigned int i = 0; i < 8; ++i)
-        {
-          const unsigned int li = part.global_to_local(g[i]);
-          if (seen[li])
-            continue;
-          seen[li] = 1;
-          const double pm = m.local_element(li) * v.local_element(li) * c.d;
-          (dof.get_fe().system_to_component_index(i).first == 0 ? px : py) += pm;
-        }
-      }
+      test::for_each_fe_entry(*c.fe,
+                              [&](unsigned int li, unsigned int comp, const dealii::Point<2> &)
+                              {
+                                const double pm = m.local_element(li) * v.local_element(li) * c.d;
+                                (comp == 0 ? px : py) += pm;
+                              });
       for (std::size_t k = 0; k < c.dem.e.size(); ++k)
         px += c.dem.e.mass[k] * c.dem.e.vx[k], py += c.dem.e.mass[k] * c.dem.e.vy[k];
       return std::make_pair(px, py);

@@ -86,23 +86,13 @@ namespace
       }
       const auto &v = c.fe->velocity();
       const auto &m = c.fe->lumped_mass();
-      const auto &dof = c.fe->dof_handler();
-      const auto &part = *v.get_partitioner();
-      std::vector<dealii::types::global_dof_index> g(8);
-      std::vector<char> seen(v.locally_owned_size(), 0);
-      for (const auto &cell : dof.active_cell_iterators())
-      {
-        cell->get_dof_indices(g);
-        for (unsigned int i = 0; i < 8; ++i)
-        {
-          const unsigned int li = part.global_to_local(g[i]);
-          const unsigned int node = dof.get_fe().system_to_component_index(i).second;
-          if (seen[li] || cell->vertex(node)[1] > y_a - 2 * row)
-            continue;
-          seen[li] = 1;
-          ke += 0.5 * m.local_element(li) * v.local_element(li) * v.local_element(li) * c.d;
-        }
-      }
+      test::for_each_fe_entry(*c.fe,
+                              [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
+                              {
+                                if (x[1] <= y_a - 2 * row)
+                                  ke += 0.5 * m.local_element(li) * v.local_element(li) *
+                                        v.local_element(li) * c.d;
+                              });
       return 2 * ke;
     };
     const double e0 = side_energy();
