@@ -289,3 +289,72 @@ TEST(HandshakeWaves, NarrowBandPacketsNormalAndObliqueIncidence)
             std::printf("KNOWN GAP: reflection %.3g above the gate %.3g\n", r, gate);
         }
 }
+
+// Diagnostic (FDC_BASELINE=1): the same FE -> DEM packets in a pure FE column
+// (no DEM, no band): the energy left below the band's position at the same
+// time is the FE's own tail (dispersion of the initial packet), not a
+// reflection.
+TEST(HandshakeWaves, BaselinePureFe)
+{
+  if (!std::getenv("FDC_BASELINE"))
+    GTEST_SKIP() << "diagnostic: set FDC_BASELINE=1";
+  for (double lh : {4.0, 8.0})
+    for (double ang : {0.0, 30.0})
+    {
+      const dem::Material mat = test::bronze();
+      const double d = 1e-6, row = d * std::sqrt(3.0) / 2, h = 2 * row, lambda = lh * h;
+      std::size_t nx = 4;
+      if (ang > 0)
+        nx = 2 * static_cast<std::size_t>(std::lround(lambda / std::sin(ang * M_PI / 180) / (2 * d)));
+      const double L = nx * d, sn = ang > 0 ? lambda / L : 0.0, cs = std::sqrt(1 - sn * sn);
+      const double k = 2 * M_PI / lambda, kx = k * sn, ky = k * cs, sig = 1.2 * lambda;
+      const double travel = 6 * sig + 3 * h * 4;
+      const std::size_t rows = static_cast<std::size_t>(std::ceil((5 * travel + 8 * sig) / h));
+      fem::MeshParameters mp;
+      mp.length = L, mp.height = rows * h, mp.face_size = 2 * d, mp.face_height = h;
+      mp.fine_face = fem::FineFace::none, mp.periodic = true;
+      fem::FEMParameters fp;
+      fp.plane_state = dem::PlaneState::plane_strain;
+      fem::Block b(MPI_COMM_WORLD, mat, fp, mp);
+      const double y_a = 0.5 * mp.height, y_c = y_a - 3 * sig;
+      const double M = b.material().p_wave_modulus(), cw = std::sqrt(M / mat.density), w = cw * k;
+      auto env = [&](double y) { return std::exp(-0.5 * (y - y_c) * (y - y_c) / (sig * sig)); };
+      auto denv = [&](double y) { return -(y - y_c) / (sig * sig) * env(y); };
+      const double nx_ = sn, ny_ = cs; // travelling up
+      b.set_initial(
+          [&](const dealii::Point<2> &p)
+          {
+            dealii::Tensor<1, 2> u;
+            const double a = 1e-11 * env(p[1]) * std::cos(kx * p[0] + ky * p[1]);
+            u[0] = nx_ * a, u[1] = ny_ * a;
+            return u;
+          },
+          [&](const dealii::Point<2> &p)
+          {
+            dealii::Tensor<1, 2> v;
+            const double ph = kx * p[0] + ky * p[1];
+            const double a = 1e-11 * (-ny_ * cw * denv(p[1]) * std::cos(ph) + w * env(p[1]) * std::sin(ph));
+            v[0] = nx_ * a, v[1] = ny_ * a;
+            return v;
+          });
+      b.initialize();
+      auto below = [&]()
+      {
+        double ke = 0;
+        const auto &v = b.velocity();
+        const auto &m = b.lumped_mass();
+        test::for_each_fe_entry(b, [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
+                                {
+                                  if (x[1] <= y_a - 2 * row)
+                                    ke += 0.5 * m.local_element(li) * v.local_element(li) * v.local_element(li);
+                                });
+        return 2 * ke;
+      };
+      const double e0 = below();
+      const double t1 = (6 * sig + 4 * h) / (cw * cs);
+      while (b.time() < t1)
+        b.step();
+      std::printf("pure FE P packet, lambda %.0f h, %.1f deg: energy left behind %.3g\n", lh,
+                  std::asin(sn) * 180 / M_PI, below() / e0);
+    }
+}
