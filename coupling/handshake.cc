@@ -82,6 +82,7 @@ namespace coupling
         e.mass[k] *= 1e-12, e.inv_mass[k] = 1.0 / e.mass[k];
         e.inertia[k] *= 1e-12, e.inv_inertia[k] = 1.0 / e.inertia[k];
         e.no_fracture[k] = 1;
+        e.elastic[k] = 1;
         continue;
       }
       e.weight[k] = wk;
@@ -89,7 +90,8 @@ namespace coupling
       e.inertia[k] *= wk, e.inv_inertia[k] = 1.0 / e.inertia[k];
       if (wk < 1.0)
       {
-        e.no_fracture[k] = 1; // the overlap is elastic: no fracture there
+        e.no_fracture[k] = 1; // the overlap is elastic: no fracture, no plasticity
+        e.elastic[k] = 1;
         ++band;
       }
     }

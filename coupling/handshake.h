@@ -22,8 +22,8 @@
 //
 // DEM rotations in the overlap are left free (the constraint acts on the
 // translations; the DEM's own rotational stiffness keeps them). The overlap
-// must be elastic (no welding or fracture there: apply_dem_weights marks the
-// band's elements no_fracture).
+// must be elastic: apply_dem_weights marks the band's elements (and pads)
+// elastic and no_fracture (welding needs contacts, which the band has none of).
 //
 // Serial for now: the FE block on one rank (the DEM is not distributed yet);
 // the constructor refuses more ranks. fe_points.h has the parallel point

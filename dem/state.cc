@@ -17,6 +17,7 @@ namespace dem
     weight.resize(n, 1.0);
     volume_measure.resize(n, 0);
     no_fracture.resize(n, 0);
+    elastic.resize(n, 0);
   }
 
   namespace
@@ -45,6 +46,7 @@ namespace dem
         {
           gid[to] = gid[from], origin[to] = origin[from], group[to] = group[from];
           volume_measure[to] = volume_measure[from], no_fracture[to] = no_fracture[from];
+          elastic[to] = elastic[from];
           for (Vec *v : {&x,    &y,        &vx,      &vy,          &theta,  &omega,  &dx,
                          &dy,   &dtheta,   &fx,      &fy,          &torque, &radius, &volume0,
                          &mass, &inv_mass, &inertia, &inv_inertia, &weight, &sxx,    &syy,

@@ -46,6 +46,8 @@ namespace dem
     /// 1: the pairs of this element never start breaking (grips of a specimen; the
     /// handshake zone of the coupling is elastic)
     std::vector<std::uint8_t> no_fracture;
+    /// 1: the element stays elastic (no return; the coupling's overlap band)
+    std::vector<std::uint8_t> elastic;
 
     void resize(std::size_t n);
     /// Keeps the elements with keep[k] != 0, in order (before pairs are made;

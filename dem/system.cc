@@ -685,7 +685,7 @@ namespace dem
       const double pxy =
           0.5 * ((ixx * acc_[k].fxy + ixy * acc_[k].fyy) + (ixy * acc_[k].fxx + iyy * acc_[k].fxy));
       const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
-      if (material.plasticity)
+      if (material.plasticity && !e.elastic[k])
       {
         double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;
         for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)

@@ -288,3 +288,31 @@ TEST(Handshake, FineFluctuationDampingStopsTheEnergyRise)
   EXPECT_LT(d.e_max, 0.2 * u.e_max);
   EXPECT_GT(d.e_end, -5e-3); // the smooth wave itself is hardly touched
 }
+
+// The overlap is elastic (DESIGN.md 6): under a uniform strain past yield, the
+// band's DEM elements keep eps_p = 0 while the DEM outside the band yields.
+TEST(Handshake, OverlapBandStaysElastic)
+{
+  test::Column c; // plasticity on
+  const double eps = 6e-3; // twice the yield strain
+  c.build(
+      [&](const dealii::Point<2> &p)
+      {
+        dealii::Tensor<1, 2> u;
+        u[1] = eps * p[1];
+        return u;
+      });
+  double band_max = 0, out_min = 1;
+  std::size_t nb = 0, no = 0;
+  for (std::size_t k = 0; k < c.dem.e.size(); ++k)
+  {
+    if (c.dem.e.weight[k] < 1.0)
+      band_max = std::max(band_max, c.dem.e.eps_p[k]), ++nb;
+    else if (c.dem.e.y[k] < c.y_a() + (c.dem_rows - 4) * c.row() && c.dem.e.y[k] > c.fe_height + 2 * c.row())
+      out_min = std::min(out_min, c.dem.e.eps_p[k]), ++no;
+  }
+  std::printf("overlap elastic: %zu band elements max eps_p %.3g; %zu elements outside min eps_p %.3g\n",
+              nb, band_max, no, out_min);
+  EXPECT_EQ(band_max, 0.0);
+  EXPECT_GT(out_min, 0.0);
+}
