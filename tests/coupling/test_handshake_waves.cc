@@ -18,6 +18,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <array>
+#include <map>
 
 namespace
 {
@@ -165,8 +168,25 @@ TEST(HandshakeWaves, FineDampingSparesLongWaves)
 // the start.
 namespace
 {
+  /// Row-averaged 1-D decomposition of a field on the incident side into the
+  /// wave running away from the band: rows (y, mass, u, v) sorted by y; c the
+  /// speed; away = +1 (up) or -1 (down). Returns sum over rows of m v_away^2,
+  /// v_away = (v -+ c du/dy) / 2 (u = f(y - c t) runs up: v = -c f').
+  double outgoing_energy(std::vector<std::array<double, 4>> rows, double c, double away)
+  {
+    std::sort(rows.begin(), rows.end());
+    double e = 0;
+    for (std::size_t i = 1; i + 1 < rows.size(); ++i)
+    {
+      const double dudy = (rows[i + 1][2] - rows[i - 1][2]) / (rows[i + 1][0] - rows[i - 1][0]);
+      const double va = 0.5 * (rows[i][3] - away * c * dudy);
+      e += rows[i][1] * va * va;
+    }
+    return e;
+  }
+
   double packet_reflection(Wave wave, bool dem_to_fem, double lambda_over_h, double angle_deg,
-                           double &angle_out)
+                           double &angle_out, double *directional = nullptr)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -251,22 +271,74 @@ namespace
                               });
       return 2 * ke;
     };
+    // normal incidence: the wave running away from the band on the incident side,
+    // from row averages (u, v of the polarisation component)
+    const int comp = wave == Wave::P ? 1 : 0;
+    std::vector<double> x_ref(c.dem.e.size()), y_ref(c.dem.e.size());
+    for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
+      x_ref[k2] = c.dem.e.x[k2] - c.dem.e.dx[k2], y_ref[k2] = c.dem.e.y[k2] - c.dem.e.dy[k2];
+    auto away_energy = [&]()
+    {
+      std::map<long, std::array<double, 4>> acc; // y key -> (y, mass, m u, m v)
+      if (dem_to_fem)
+      {
+        for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
+          if (c.dem.e.weight[k2] == 1.0 && c.dem.e.y[k2] > y_b + 2 * row)
+          {
+            auto &a = acc[std::lround(y_ref[k2] / (0.25 * row))];
+            const double m = c.dem.e.mass[k2];
+            double ux = c.dem.e.x[k2] - x_ref[k2], uy = c.dem.e.y[k2] - y_ref[k2];
+            c.dem.box.nearest_image(ux, uy);
+            a[0] = y_ref[k2];
+            a[1] += m;
+            a[2] += m * (comp == 0 ? ux : uy);
+            a[3] += m * (comp == 0 ? c.dem.e.vx[k2] : c.dem.e.vy[k2]);
+          }
+      }
+      else
+      {
+        const auto &u = c.fe->displacement();
+        const auto &v = c.fe->velocity();
+        const auto &m = c.fe->lumped_mass();
+        test::for_each_fe_entry(*c.fe,
+                                [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
+                                {
+                                  if (cc != static_cast<unsigned int>(comp) || x[1] > y_a - 2 * row)
+                                    return;
+                                  auto &a = acc[std::lround(x[1] / (0.25 * row))];
+                                  const double mm = m.local_element(li) * c.d;
+                                  a[0] = x[1];
+                                  a[1] += mm;
+                                  a[2] += mm * u.local_element(li);
+                                  a[3] += mm * v.local_element(li);
+                                });
+      }
+      std::vector<std::array<double, 4>> rows;
+      for (auto &[key, a] : acc)
+        if (a[1] > 0)
+          rows.push_back({a[0], a[1], a[2] / a[1], a[3] / a[1]});
+      return outgoing_energy(rows, cw, dem_to_fem ? 1.0 : -1.0);
+    };
     const double e0 = side_energy();
     // until the envelope centre is 3 sigma beyond the band (at the Y speed cw cs)
     const double t1 = (6 * sig + (y_b - y_a)) / (cw * cs);
     while (c.dem.time < t1)
       c.hs->step();
+    if (directional && angle_deg == 0.0)
+      *directional = away_energy() / e0;
     return side_energy() / e0;
   }
 } // namespace
 
-// Measured (plane strain), reflected energy:
+// Measured (plane strain), energy left on the incident side:
 //   lambda = 8 h: normal 7.6e-5 .. 2.7e-4; 30 deg: P 8.4e-4 (DEM -> FE), 1.5e-3 (FE -> DEM),
 //                 S 4.7e-4 (DEM -> FE), 8.6e-4 (FE -> DEM)
 //   lambda = 4 h: normal 1.0e-3 .. 1.4e-2; 30 deg: 1.8e-2 .. 4.5e-2
-// The normal-incidence 8 h gate is asserted; the others print KNOWN GAP (issue 6
-// open). Part of the 4 h figures may be the initial packet's own mismatch with the
-// FE's dispersion (4 cells per wavelength), not the band: not yet separated.
+// That includes the FE's own dispersive tail lagging behind (a pure FE column
+// leaves 1.4e-2 at 4 h: BaselinePureFe). At normal incidence a 1-D split of the
+// row-averaged field into up- and down-going waves, (v -+ c du/dy) / 2, gives
+// the reflected wave alone: 4 h 1.0e-3 .. 4.0e-3, 8 h 7.4e-5 .. 2.3e-4. Both gates
+// are asserted on it; the oblique cases print KNOWN GAP (their split is not done).
 TEST(HandshakeWaves, NarrowBandPacketsNormalAndObliqueIncidence)
 {
   std::printf("wave dir         angle  lambda/h  reflected\n");
@@ -275,18 +347,25 @@ TEST(HandshakeWaves, NarrowBandPacketsNormalAndObliqueIncidence)
       for (double ang : {0.0, 30.0})
         for (double lh : {4.0, 8.0})
         {
-          double a = 0;
-          const double r = packet_reflection(wave, down, lh, ang, a);
-          std::printf("%s    %s  %5.1f  %6.1f    %.3g\n", wave == Wave::P ? "P" : "S",
+          double a = 0, dir = -1;
+          const double r = packet_reflection(wave, down, lh, ang, a, &dir);
+          std::printf("%s    %s  %5.1f  %6.1f    %.3g", wave == Wave::P ? "P" : "S",
                       down ? "dem_to_fem" : "fem_to_dem", a, lh, r);
+          if (dir >= 0)
+            std::printf("   (wave running away from the band only: %.3g)", dir);
+          std::printf("\n");
           // the issue's gates: < 1 % at lambda >= 4 h, < 0.1 % at >= 8 h
+          // (normal incidence: the wave running away from the band, which leaves out
+          // the FE's own dispersive tail that lags behind in the incident direction)
           const double gate = lh >= 8 ? 1e-3 : 1e-2;
-          if (ang == 0.0 && lh >= 8)
-            EXPECT_LT(r, gate);
+          if (ang == 0.0)
+            EXPECT_LT(dir, gate);
           else if (std::getenv("FDC_KNOWN_GAPS"))
             EXPECT_LT(r, gate);
           else if (r >= gate)
-            std::printf("KNOWN GAP: reflection %.3g above the gate %.3g\n", r, gate);
+            std::printf("KNOWN GAP: reflection %.3g above the gate %.3g (oblique: total energy "
+                        "left, tail included)\n",
+                        r, gate);
         }
 }
 
