@@ -158,3 +158,16 @@ fdc_bad_fem(growth_ratio "FEM/Growth ratio" "--set;FEM/Growth ratio=0.5")
 fdc_bad_fem(dt_above_bound "stability bound" "--set;FEM/Time step=1e-8")
 fdc_bad_fem(max_below_face "FEM/Max cell size" "--set;FEM/Max cell size=1e-6")
 fdc_bad_fem(failure_load "Model = FEM supports" "--set;Specimen/Load=tension to failure")
+
+# Issue 6: wave_test (one small case) and bad input
+set(WAVE $<TARGET_FILE:wave_test>)
+add_test(NAME wave_test_small_run
+  COMMAND ${CMAKE_COMMAND} -DAPP=${WAVE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_wave
+    "-DARGS=--set;Waves/Wave types=P;--set;Waves/Directions=dem_to_fem;--set;Waves/Wavelengths over h=8;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_wave;${CMAKE_SOURCE_DIR}/parameters/wave_normal.prm"
+    "-DEXPECT_FILES=waves.csv;summary.json;waves.png"
+    "-DEXPECT_JSON=\"cases\": 1;\"cases_meeting_gates\": 1"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME bad_wave_angle
+  COMMAND ${CMAKE_COMMAND} -DAPP=${WAVE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_bad_wave
+    "-DARGS=--set;Waves/Incidence angles=80;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_wave;${CMAKE_SOURCE_DIR}/parameters/wave_normal.prm"
+    -DEXPECT_FAIL=ON "-DEXPECT_MSG=Incidence angles" -P ${SCENE}/run_app_check.cmake)

@@ -12,6 +12,7 @@
 // < 1 % for >= 4 h, h the FE cell height in the band (d sqrt(3)). The central
 // wavelength of the Gaussian is taken as 2 pi s.
 #include "coupled_column.h"
+#include "coupling/wave_case.h"
 
 #include <gtest/gtest.h>
 
@@ -168,165 +169,17 @@ TEST(HandshakeWaves, FineDampingSparesLongWaves)
 // the start.
 namespace
 {
-  /// Row-averaged 1-D decomposition of a field on the incident side into the
-  /// wave running away from the band: rows (y, mass, u, v) sorted by y; c the
-  /// speed; away = +1 (up) or -1 (down). Returns sum over rows of m v_away^2,
-  /// v_away = (v -+ c du/dy) / 2 (u = f(y - c t) runs up: v = -c f').
-  double outgoing_energy(std::vector<std::array<double, 4>> rows, double c, double away)
-  {
-    std::sort(rows.begin(), rows.end());
-    double e = 0;
-    for (std::size_t i = 1; i + 1 < rows.size(); ++i)
-    {
-      const double dudy = (rows[i + 1][2] - rows[i - 1][2]) / (rows[i + 1][0] - rows[i - 1][0]);
-      const double va = 0.5 * (rows[i][3] - away * c * dudy);
-      e += rows[i][1] * va * va;
-    }
-    return e;
-  }
-
   double packet_reflection(Wave wave, bool dem_to_fem, double lambda_over_h, double angle_deg,
                            double &angle_out, double *directional = nullptr)
   {
-    test::Column c;
-    c.mat.plasticity = false;
-    const double row = c.row(), h = 2 * row, lambda = lambda_over_h * h;
-    // periodic length: one X wavelength, an even number of d (FE cells are 2 d)
-    if (angle_deg > 0)
-    {
-      const double lx = lambda / std::sin(angle_deg * M_PI / 180);
-      c.nx = 2 * static_cast<std::size_t>(std::lround(lx / (2 * c.d)));
-    }
-    else
-      c.nx = 4;
-    const double L = c.nx * c.d;
-    const double sn = angle_deg > 0 ? lambda / L : 0.0, cs = std::sqrt(1 - sn * sn);
-    angle_out = std::asin(sn) * 180 / M_PI;
-    const double k = 2 * M_PI / lambda, kx = k * sn, ky = k * cs;
-    const double sig = 1.2 * lambda; // envelope width in Y
-    const double travel = 6 * sig + 3 * h * 4;
-    c.band_rows = 4;
-    c.fe_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / h)) + c.band_rows;
-    c.dem_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / row));
-    const double fe_h = c.fe_rows * h, y_b = fe_h, y_a = fe_h - c.band_rows * h;
-    const double dir = dem_to_fem ? 1.0 : -1.0; // travelling towards -y (DEM -> FE) or +y
-    const double y_c = dem_to_fem ? y_b + 3 * sig : y_a - 3 * sig;
-    const double M = fem::J2Material(c.mat, c.ps).p_wave_modulus();
-    const double cw = std::sqrt((wave == Wave::P ? M : c.mat.shear_modulus()) / c.mat.density);
-    const double A = 1e-11;
-    // direction of travel n = (sn, -dir cs); P: p = n, S: p = n rotated by 90 degrees
-    const double nx_ = sn, ny_ = -dir * cs;
-    const double px = wave == Wave::P ? nx_ : -ny_, py = wave == Wave::P ? ny_ : nx_;
-    const double w = cw * k;
-    auto env = [&](double y) { return std::exp(-0.5 * (y - y_c) * (y - y_c) / (sig * sig)); };
-    auto denv = [&](double y) { return -(y - y_c) / (sig * sig) * env(y); };
-    auto phase = [&](const dealii::Point<2> &p) { return kx * p[0] - dir * ky * p[1]; };
-    auto ufield = [&](const dealii::Point<2> &p)
-    {
-      dealii::Tensor<1, 2> u;
-      const double a = A * env(p[1]) * std::cos(phase(p));
-      u[0] = px * a, u[1] = py * a;
-      return u;
-    };
-    // u(x, y, t) = p E(y - ny c t) cos(phase - w t): v = p [-ny c E' cos + w E sin]
-    auto vfield = [&](const dealii::Point<2> &p)
-    {
-      dealii::Tensor<1, 2> v;
-      const double a = A * (-ny_ * cw * denv(p[1]) * std::cos(phase(p)) +
-                            w * env(p[1]) * std::sin(phase(p)));
-      v[0] = px * a, v[1] = py * a;
-      return v;
-    };
-    auto curl = [&](const std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)> &f,
-                    const dealii::Point<2> &p)
-    {
-      const double e = 1e-3 * lambda;
-      const dealii::Point<2> xp(p[0] + e, p[1]), xm(p[0] - e, p[1]), yp(p[0], p[1] + e),
-          ym(p[0], p[1] - e);
-      return 0.5 * ((f(xp)[1] - f(xm)[1]) - (f(yp)[0] - f(ym)[0])) / (2 * e);
-    };
-    c.build(ufield, vfield, 0.0, [&](const dealii::Point<2> &p) { return curl(ufield, p); },
-            [&](const dealii::Point<2> &p) { return curl(vfield, p); });
-    c.hs->correct_velocities();
-    auto side_energy = [&]()
-    {
-      double ke = 0;
-      if (dem_to_fem)
-      {
-        for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
-          if (c.dem.e.weight[k2] == 1.0 && c.dem.e.y[k2] > y_b + 2 * row)
-            ke += 0.5 * c.dem.e.mass[k2] *
-                      (c.dem.e.vx[k2] * c.dem.e.vx[k2] + c.dem.e.vy[k2] * c.dem.e.vy[k2]) +
-                  0.5 * c.dem.e.inertia[k2] * c.dem.e.omega[k2] * c.dem.e.omega[k2];
-        return 2 * ke;
-      }
-      const auto &v = c.fe->velocity();
-      const auto &m = c.fe->lumped_mass();
-      test::for_each_fe_entry(*c.fe,
-                              [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
-                              {
-                                if (x[1] <= y_a - 2 * row)
-                                  ke += 0.5 * m.local_element(li) * v.local_element(li) *
-                                        v.local_element(li) * c.d;
-                              });
-      return 2 * ke;
-    };
-    // normal incidence: the wave running away from the band on the incident side,
-    // from row averages (u, v of the polarisation component)
-    const int comp = wave == Wave::P ? 1 : 0;
-    std::vector<double> x_ref(c.dem.e.size()), y_ref(c.dem.e.size());
-    for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
-      x_ref[k2] = c.dem.e.x[k2] - c.dem.e.dx[k2], y_ref[k2] = c.dem.e.y[k2] - c.dem.e.dy[k2];
-    auto away_energy = [&]()
-    {
-      std::map<long, std::array<double, 4>> acc; // y key -> (y, mass, m u, m v)
-      if (dem_to_fem)
-      {
-        for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
-          if (c.dem.e.weight[k2] == 1.0 && c.dem.e.y[k2] > y_b + 2 * row)
-          {
-            auto &a = acc[std::lround(y_ref[k2] / (0.25 * row))];
-            const double m = c.dem.e.mass[k2];
-            double ux = c.dem.e.x[k2] - x_ref[k2], uy = c.dem.e.y[k2] - y_ref[k2];
-            c.dem.box.nearest_image(ux, uy);
-            a[0] = y_ref[k2];
-            a[1] += m;
-            a[2] += m * (comp == 0 ? ux : uy);
-            a[3] += m * (comp == 0 ? c.dem.e.vx[k2] : c.dem.e.vy[k2]);
-          }
-      }
-      else
-      {
-        const auto &u = c.fe->displacement();
-        const auto &v = c.fe->velocity();
-        const auto &m = c.fe->lumped_mass();
-        test::for_each_fe_entry(*c.fe,
-                                [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
-                                {
-                                  if (cc != static_cast<unsigned int>(comp) || x[1] > y_a - 2 * row)
-                                    return;
-                                  auto &a = acc[std::lround(x[1] / (0.25 * row))];
-                                  const double mm = m.local_element(li) * c.d;
-                                  a[0] = x[1];
-                                  a[1] += mm;
-                                  a[2] += mm * u.local_element(li);
-                                  a[3] += mm * v.local_element(li);
-                                });
-      }
-      std::vector<std::array<double, 4>> rows;
-      for (auto &[key, a] : acc)
-        if (a[1] > 0)
-          rows.push_back({a[0], a[1], a[2] / a[1], a[3] / a[1]});
-      return outgoing_energy(rows, cw, dem_to_fem ? 1.0 : -1.0);
-    };
-    const double e0 = side_energy();
-    // until the envelope centre is 3 sigma beyond the band (at the Y speed cw cs)
-    const double t1 = (6 * sig + (y_b - y_a)) / (cw * cs);
-    while (c.dem.time < t1)
-      c.hs->step();
-    if (directional && angle_deg == 0.0)
-      *directional = away_energy() / e0;
-    return side_energy() / e0;
+    coupling::WaveCase wc;
+    wc.wave = wave == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
+    wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lambda_over_h, wc.angle_deg = angle_deg;
+    const coupling::WaveResult r = coupling::run_wave_case(wc);
+    angle_out = r.angle_deg;
+    if (directional)
+      *directional = r.reflected_split;
+    return r.reflected_total;
   }
 } // namespace
 

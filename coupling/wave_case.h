@@ -1,0 +1,51 @@
+// One wave-transmission case through the handshake (issue 6, test 2; the
+// wave_test app and tests/coupling/test_handshake_waves.cc): a narrow-band packet
+// u = p E(y) cos(kx x - ky y) in a periodic coupled column (coupling/column.h),
+// E a Gaussian envelope 1.2 lambda wide in Y, kx fitted to the column (the angle
+// follows from its length and lambda: 29.7 deg for 30), p along k (P) or across
+// it (S); DEM elements turned with the material rotation. Started 3 envelope
+// widths from the band on the DEM side (dem_to_fem) or the FE side, run until
+// the envelope centre is as far beyond the band.
+//   reflected_total: the energy left on the incident side (2 x kinetic) against
+//                    that side's energy at the start; it includes the FE's own
+//                    dispersive tail, which lags behind (a pure FE column leaves
+//                    1.4e-2 at lambda = 4 h);
+//   reflected_split: normal incidence only, the wave running away from the band,
+//                    from a 1-D split of the row-averaged field into up- and
+//                    down-going waves, (v -+ c du/dy) / 2 (-1 when not computed).
+// h is the FE cell height in the band (d sqrt(3)).
+#pragma once
+
+#include "dem/parameters.h"
+
+#include <cstddef>
+
+namespace coupling
+{
+  enum class WaveType
+  {
+    P,
+    S
+  };
+
+  struct WaveCase
+  {
+    WaveType wave = WaveType::P;
+    bool dem_to_fem = true;
+    double lambda_over_h = 8;
+    double angle_deg = 0; ///< requested incidence (the result says the one used)
+    dem::PlaneState plane_state = dem::PlaneState::plane_strain;
+    dem::Material material;
+    double element_size = 1e-6; ///< d
+  };
+
+  struct WaveResult
+  {
+    double angle_deg = 0, lambda_over_h = 0;
+    double reflected_total = 0, reflected_split = -1;
+    std::size_t steps = 0;
+  };
+
+  /// Runs the case (serial).
+  WaveResult run_wave_case(const WaveCase &wc);
+} // namespace coupling
