@@ -63,6 +63,34 @@ namespace coupling
     std::size_t pad_group = 0;
     double fe_height = 0, overlap = 0;
 
+    /// 2 x the kinetic energy (J, thickness d) on one side of the band, 2 rows
+    /// clear of it: the DEM above (dem_side) or the FE below. A travelling wave
+    /// carries as much elastic as kinetic energy.
+    double side_energy(bool dem_side) const
+    {
+      double ke = 0;
+      const double y_b = fe_height, y_a = fe_height - overlap;
+      if (dem_side)
+      {
+        const auto &e = dem.e;
+        for (std::size_t k = 0; k < e.size(); ++k)
+          if (e.weight[k] == 1.0 && e.y[k] > y_b + 2 * row())
+            ke += 0.5 * e.mass[k] * (e.vx[k] * e.vx[k] + e.vy[k] * e.vy[k]) +
+                  0.5 * e.inertia[k] * e.omega[k] * e.omega[k];
+        return 2 * ke;
+      }
+      const auto &v = fe->velocity();
+      const auto &m = fe->lumped_mass();
+      for_each_fe_entry(*fe,
+                        [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
+                        {
+                          if (x[1] <= y_a - 2 * row())
+                            ke += 0.5 * m.local_element(li) * v.local_element(li) *
+                                  v.local_element(li) * d;
+                        });
+      return 2 * ke;
+    }
+
     double length() const { return nx * d; }
     double row() const { return d * std::sqrt(3.0) / 2.0; }
     double y_a() const { return fe_height - overlap; }

@@ -100,29 +100,7 @@ namespace coupling
     c.build(ufield, vfield, 0.0, [&](const dealii::Point<2> &p) { return curl(ufield, p); },
             [&](const dealii::Point<2> &p) { return curl(vfield, p); });
     c.hs->correct_velocities();
-    auto side_energy = [&]()
-    {
-      double ke = 0;
-      if (dem_to_fem)
-      {
-        for (std::size_t k2 = 0; k2 < c.dem.e.size(); ++k2)
-          if (c.dem.e.weight[k2] == 1.0 && c.dem.e.y[k2] > y_b + 2 * row)
-            ke += 0.5 * c.dem.e.mass[k2] *
-                      (c.dem.e.vx[k2] * c.dem.e.vx[k2] + c.dem.e.vy[k2] * c.dem.e.vy[k2]) +
-                  0.5 * c.dem.e.inertia[k2] * c.dem.e.omega[k2] * c.dem.e.omega[k2];
-        return 2 * ke;
-      }
-      const auto &v = c.fe->velocity();
-      const auto &m = c.fe->lumped_mass();
-      for_each_fe_entry(*c.fe,
-                              [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
-                              {
-                                if (x[1] <= y_a - 2 * row)
-                                  ke += 0.5 * m.local_element(li) * v.local_element(li) *
-                                        v.local_element(li) * c.d;
-                              });
-      return 2 * ke;
-    };
+    auto side_energy = [&]() { return c.side_energy(dem_to_fem); };
     // normal incidence: the wave running away from the band on the incident side,
     // from row averages (u, v of the polarisation component)
     const int comp = wave == WaveType::P ? 1 : 0;

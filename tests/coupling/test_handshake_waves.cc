@@ -77,29 +77,7 @@ namespace
     const double et0 = total();
     const double y_top = y_a + c.dem_rows * row;
     // energy on the side the pulse came from
-    auto side_energy = [&]()
-    {
-      double ke = 0;
-      if (dem_to_fem)
-      {
-        for (std::size_t k = 0; k < c.dem.e.size(); ++k)
-          if (c.dem.e.weight[k] == 1.0 && c.dem.e.y[k] > y_b + 2 * row)
-            ke += 0.5 * c.dem.e.mass[k] *
-                      (c.dem.e.vx[k] * c.dem.e.vx[k] + c.dem.e.vy[k] * c.dem.e.vy[k]) +
-                  0.5 * c.dem.e.inertia[k] * c.dem.e.omega[k] * c.dem.e.omega[k];
-        return 2 * ke;
-      }
-      const auto &v = c.fe->velocity();
-      const auto &m = c.fe->lumped_mass();
-      test::for_each_fe_entry(*c.fe,
-                              [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
-                              {
-                                if (x[1] <= y_a - 2 * row)
-                                  ke += 0.5 * m.local_element(li) * v.local_element(li) *
-                                        v.local_element(li) * c.d;
-                              });
-      return 2 * ke;
-    };
+    auto side_energy = [&]() { return c.side_energy(dem_to_fem); };
     const double e0 = side_energy();
     // until the pulse is 5 s beyond the band
     const double t1 = (5 * s + (y_b - y_a) + 5 * s) / cw;
