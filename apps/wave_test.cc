@@ -36,6 +36,7 @@ namespace
     std::vector<coupling::WaveType> waves;
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
+    double fine_damping = 0.0;
   };
 
   void declare_waves(ParameterHandler &prm)
@@ -51,9 +52,12 @@ namespace
                       "Angles of incidence in degrees from the band's normal, 0 <= angle <= 60 "
                       "(the column's periodic length is fitted to the wave, so the angle used "
                       "is reported: 29.7 for 30).");
-    prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(2, 64), 1),
-                      "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 2 <= "
-                      "lambda / h <= 64.");
+    prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
+                      "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
+                      "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
+    prm.declare_entry("Fine damping", "0", Patterns::Double(0, 1e12),
+                      "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
+                      "the band (0 = off; 1e9 is 4 % of the DEM's step rate at d = 1 um).");
   }
 
   WaveList parse_waves(ParameterHandler &prm)
@@ -68,6 +72,7 @@ namespace
       l.angles.push_back(std::stod(a));
     for (const auto &a : dealii::Utilities::split_string_list(prm.get("Wavelengths over h")))
       l.lambdas.push_back(std::stod(a));
+    l.fine_damping = prm.get_double("Fine damping");
     return l;
   }
 
@@ -131,6 +136,7 @@ int main(int argc, char **argv)
             wc.wave = w, wc.dem_to_fem = down, wc.lambda_over_h = lh, wc.angle_deg = ang;
             wc.plane_state = dem_prm.plane_state, wc.material = mat;
             wc.element_size = dem_prm.element_size;
+            wc.fine_damping = list.fine_damping;
             const coupling::WaveResult r = coupling::run_wave_case(wc);
             const bool split = r.reflected_split >= 0;
             const double refl = split ? r.reflected_split : r.reflected_total;
@@ -161,6 +167,7 @@ int main(int argc, char **argv)
     j.text("plane_state",
            dem_prm.plane_state == dem::PlaneState::plane_strain ? "plane strain" : "plane stress")
         .num("element_size_m", dem_prm.element_size)
+        .num("fine_damping_per_s", list.fine_damping)
         .num("cases", static_cast<double>(n))
         .num("cases_with_lambda_at_least_4h", static_cast<double>(gated))
         .num("cases_meeting_gates", static_cast<double>(meets))

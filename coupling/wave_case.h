@@ -37,6 +37,7 @@ namespace coupling
     dem::PlaneState plane_state = dem::PlaneState::plane_strain;
     dem::Material material;
     double element_size = 1e-6; ///< d
+    double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
   };
 
   struct WaveResult
