@@ -28,33 +28,53 @@ namespace coupling
     {
       return CellIt(&b.triangulation(), c.first, c.second, &b.dof_handler());
     }
+
+    /// For each cell of the RemotePointEvaluation's cell data: the local vector
+    /// entries of its dofs and an FEPointEvaluation set up on its points, handed
+    /// to work(entries, eval, first point, number of points).
+    template <typename Work>
+    void for_each_point_cell(const fem::Block &b, const fem::Vec &layout,
+                             const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd,
+                             Work &&work)
+    {
+      const auto &fe = b.dof_handler().get_fe();
+      const auto &part = *layout.get_partitioner();
+      FEPointEvaluation<2, 2> eval(b.mapping(), fe, update_values);
+      std::vector<types::global_dof_index> g(fe.dofs_per_cell);
+      std::vector<unsigned int> entries(fe.dofs_per_cell);
+      for (unsigned int c = 0; c < cd.cells.size(); ++c)
+      {
+        const CellIt cell = dof_cell(b, cd.cells[c]);
+        cell->get_dof_indices(g);
+        for (unsigned int i = 0; i < g.size(); ++i)
+          entries[i] = part.global_to_local(g[i]);
+        const unsigned int first = cd.reference_point_ptrs[c];
+        const unsigned int n = cd.reference_point_ptrs[c + 1] - first;
+        eval.reinit(cell, ArrayView<const Point<2>>(cd.reference_point_values.data() + first, n));
+        work(entries, eval, first, n);
+      }
+    }
   } // namespace
 
   void FEPoints::interpolate(const fem::Vec &v, std::vector<Tensor<1, 2>> &out) const
   {
     std::vector<Tensor<1, 2>> values, buffer;
-    const auto &fe = block_.dof_handler().get_fe();
-    const auto &part = *v.get_partitioner();
+    std::vector<double> local(block_.dof_handler().get_fe().dofs_per_cell);
     rpe_.evaluate_and_process<Tensor<1, 2>>(
         values, buffer,
         [&](const ArrayView<Tensor<1, 2>> &vals,
             const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd)
         {
-          FEPointEvaluation<2, 2> eval(block_.mapping(), fe, update_values);
-          std::vector<types::global_dof_index> g(fe.dofs_per_cell);
-          std::vector<double> local(fe.dofs_per_cell);
-          for (unsigned int c = 0; c < cd.cells.size(); ++c)
-          {
-            const CellIt cell = dof_cell(block_, cd.cells[c]);
-            cell->get_dof_indices(g);
-            for (unsigned int i = 0; i < g.size(); ++i)
-              local[i] = v.local_element(part.global_to_local(g[i]));
-            const unsigned int a = cd.reference_point_ptrs[c], b = cd.reference_point_ptrs[c + 1];
-            eval.reinit(cell, ArrayView<const Point<2>>(cd.reference_point_values.data() + a, b - a));
-            eval.evaluate(local, EvaluationFlags::values);
-            for (unsigned int q = 0; q < b - a; ++q)
-              vals[a + q] = eval.get_value(q);
-          }
+          for_each_point_cell(block_, v, cd,
+                              [&](const std::vector<unsigned int> &entries,
+                                  FEPointEvaluation<2, 2> &eval, unsigned int first, unsigned int n)
+                              {
+                                for (unsigned int i = 0; i < entries.size(); ++i)
+                                  local[i] = v.local_element(entries[i]);
+                                eval.evaluate(local, EvaluationFlags::values);
+                                for (unsigned int q = 0; q < n; ++q)
+                                  vals[first + q] = eval.get_value(q);
+                              });
         });
     const auto &ptr = rpe_.get_point_ptrs();
     out.assign(n_points_, Tensor<1, 2>());
@@ -76,29 +96,23 @@ namespace coupling
     std::vector<Tensor<1, 2>> input(n_points_), buffer;
     for (std::size_t k = 0; k < n_points_; ++k)
       input[k] = f[k] / static_cast<double>(ptr[k + 1] - ptr[k]);
-    const auto &fe = block_.dof_handler().get_fe();
-    const auto &part = *out.get_partitioner();
+    std::vector<double> local(block_.dof_handler().get_fe().dofs_per_cell);
     out.zero_out_ghost_values();
     rpe_.process_and_evaluate<Tensor<1, 2>>(
         input, buffer,
         [&](const ArrayView<const Tensor<1, 2>> &vals,
             const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd)
         {
-          FEPointEvaluation<2, 2> eval(block_.mapping(), fe, update_values);
-          std::vector<types::global_dof_index> g(fe.dofs_per_cell);
-          std::vector<double> local(fe.dofs_per_cell);
-          for (unsigned int c = 0; c < cd.cells.size(); ++c)
-          {
-            const CellIt cell = dof_cell(block_, cd.cells[c]);
-            cell->get_dof_indices(g);
-            const unsigned int a = cd.reference_point_ptrs[c], b = cd.reference_point_ptrs[c + 1];
-            eval.reinit(cell, ArrayView<const Point<2>>(cd.reference_point_values.data() + a, b - a));
-            for (unsigned int q = 0; q < b - a; ++q)
-              eval.submit_value(vals[a + q], q);
-            eval.integrate(local, EvaluationFlags::values);
-            for (unsigned int i = 0; i < g.size(); ++i)
-              out.local_element(part.global_to_local(g[i])) += local[i];
-          }
+          for_each_point_cell(block_, out, cd,
+                              [&](const std::vector<unsigned int> &entries,
+                                  FEPointEvaluation<2, 2> &eval, unsigned int first, unsigned int n)
+                              {
+                                for (unsigned int q = 0; q < n; ++q)
+                                  eval.submit_value(vals[first + q], q);
+                                eval.integrate(local, EvaluationFlags::values);
+                                for (unsigned int i = 0; i < entries.size(); ++i)
+                                  out.local_element(entries[i]) += local[i];
+                              });
         });
     block_.condense_vector(out);
     out.compress(VectorOperation::add);

@@ -248,34 +248,41 @@ namespace coupling
         vdx[k] += h * s_.e.fx[k] * s_.e.inv_mass[k], vdy[k] += h * s_.e.fy[k] * s_.e.inv_mass[k];
   }
 
+  template <typename DemShare>
+  void Handshake::transpose(const Eigen::VectorXd &lam, std::vector<double> &bt,
+                            DemShare &&dem) const
+  {
+    bt.assign(nodes_.size(), 0.0);
+    for (const auto &b : band_)
+    {
+      double pl = 0;
+      for (int a = 0; a < 4; ++a)
+        pl += b.phi[a] * lam[b.node[a]];
+      for (int a = 0; a < 4; ++a)
+        bt[b.node[a]] += b.q * b.phi[a] * pl;
+      dem(b.k, b.q * pl);
+    }
+  }
+
   double Handshake::correct_velocities()
   {
     fem::Vec &v = fe_.velocity();
-    std::vector<double> vfe, vdx, vdy;
-    constrained_velocities(vfe, vdx, vdy);
+    // scratch kept between steps: nothing is allocated once the sizes are set
+    constrained_velocities(vfe_, vdx_, vdy_);
     if (fine_damping > 0)
-      damp_fluctuations(vfe, vdx, vdy);
+      damp_fluctuations(vfe_, vdx_, vdy_);
     double gmax = 0;
     for (int c = 0; c < 2; ++c)
     {
       std::vector<double> &vd = c == 0 ? s_.e.vx : s_.e.vy;
-      Eigen::VectorXd g;
-      constraint(vfe, c == 0 ? vdx : vdy, c, g);
-      gmax = std::max(gmax, g.cwiseAbs().maxCoeff());
-      const Eigen::VectorXd lam = solver_->solve(-g);
+      constraint(vfe_, c == 0 ? vdx_ : vdy_, c, g_);
+      gmax = std::max(gmax, g_.cwiseAbs().maxCoeff());
+      g_ = -g_;
+      lam_ = solver_->solve(g_);
       // B^T l onto the FE nodes, C^T l onto the DEM elements
-      std::vector<double> bt(nodes_.size(), 0.0);
-      for (const auto &b : band_)
-      {
-        double pl = 0;
-        for (int a = 0; a < 4; ++a)
-          pl += b.phi[a] * lam[b.node[a]];
-        for (int a = 0; a < 4; ++a)
-          bt[b.node[a]] += b.q * b.phi[a] * pl;
-        vd[b.k] -= s_.e.inv_mass[b.k] * b.q * pl;
-      }
+      transpose(lam_, bt_, [&](std::size_t k, double ct) { vd[k] -= s_.e.inv_mass[k] * ct; });
       for (std::size_t n = 0; n < nodes_.size(); ++n)
-        v.local_element(nodes_[n].dof[c]) += nodes_[n].inv_mass * bt[n];
+        v.local_element(nodes_[n].dof[c]) += nodes_[n].inv_mass * bt_[n];
     }
     fe_.velocity_changed();
     return gmax;
@@ -285,7 +292,6 @@ namespace coupling
                                     std::vector<double> &vdy)
   {
     fe_dv_.assign(vfe.size(), 0.0);
-    std::vector<double> &vfe_mut_ = vfe;
     // on the constrained (half-step) velocities and, by the same change, on the
     // integer-step ones the next half kick starts from
     const double dt = s_.dt();
@@ -319,9 +325,9 @@ namespace coupling
       if (fe_dv_[i] != 0.0)
       {
         const double m = mass.local_element(static_cast<unsigned int>(i)) * t;
-        const double v0 = vfe_mut_[i], v1 = v0 + fe_dv_[i];
+        const double v0 = vfe[i], v1 = v0 + fe_dv_[i];
         damping_work_ -= 0.5 * m * (v1 * v1 - v0 * v0); // the FE's gain
-        vfe_mut_[i] = v1;
+        vfe[i] = v1;
         v.local_element(static_cast<unsigned int>(i)) += fe_dv_[i];
         fe_dv_[i] = 0.0;
       }
@@ -349,16 +355,11 @@ namespace coupling
       constraint(afe, ad, c, g);
       const Eigen::VectorXd lam = solver_->solve(-g);
       std::vector<double> &od = c == 0 ? out_dem_x : out_dem_y;
-      for (const auto &b : band_)
-      {
-        double pl = 0;
-        for (int a = 0; a < 4; ++a)
-          pl += b.phi[a] * lam[b.node[a]];
-        // FE forces per unit thickness (N/m), the DEM's for the thickness d (N)
-        for (int a = 0; a < 4; ++a)
-          out_fe[nodes_[b.node[a]].dof[c]] += b.q * b.phi[a] * pl / s_.prm.element_size;
-        od[b.k] -= b.q * pl;
-      }
+      std::vector<double> bt;
+      transpose(lam, bt, [&](std::size_t k, double ct) { od[k] -= ct; });
+      // FE forces per unit thickness (N/m), the DEM's for the thickness d (N)
+      for (std::size_t n = 0; n < nodes_.size(); ++n)
+        out_fe[nodes_[n].dof[c]] += bt[n] / s_.prm.element_size;
     }
   }
 

@@ -133,6 +133,12 @@ namespace coupling
     void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                            std::vector<double> &vdy);
     std::vector<double> fe_dv_;
+    /// bt = B^T lam per multiplier node; dem(k, (C^T lam)_k) per band element
+    template <typename DemShare>
+    void transpose(const Eigen::VectorXd &lam, std::vector<double> &bt, DemShare &&dem) const;
+    // scratch of correct_velocities (kept: no allocation in the time loop)
+    std::vector<double> vfe_, vdx_, vdy_, bt_;
+    Eigen::VectorXd g_, lam_;
     double damping_work_ = 0.0;
     Eigen::SparseMatrix<double> a_;
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_;

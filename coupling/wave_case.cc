@@ -147,7 +147,7 @@ namespace coupling
       std::vector<std::array<double, 4>> rows;
       for (auto &[key, a] : acc)
         if (a[1] > 0)
-          rows.push_back({a[0], a[1], a[2] / a[1], a[3] / a[1]});
+          rows.push_back({{a[0], a[1], a[2] / a[1], a[3] / a[1]}});
       return outgoing_energy(rows, cw, dem_to_fem ? 1.0 : -1.0);
     };
     const double e0 = side_energy();

@@ -52,24 +52,14 @@ namespace
     r.multipliers = c.hs->n_multipliers(), r.band = c.hs->n_band_elements();
     const double y_lo = 6 * c.row() + 1e-9, y_hi = c.y_a() + (c.dem_rows - 4) * c.row();
     const auto &f = c.fe->net_force();
-    const auto &dof = c.fe->dof_handler();
-    const auto &part = *f.get_partitioner();
-    std::vector<dealii::types::global_dof_index> g(8);
-    std::vector<char> seen(f.locally_owned_size(), 0);
-    for (const auto &cell : dof.active_cell_iterators())
-    {
-      cell->get_dof_indices(g);
-      for (unsigned int i = 0; i < 8; ++i)
-      {
-        const unsigned int node = dof.get_fe().system_to_component_index(i).second;
-        const unsigned int li = part.global_to_local(g[i]);
-        if (cell->vertex(node)[1] < y_lo || seen[li])
-          continue;
-        seen[li] = 1;
-        r.fe_raw.push_back(f.local_element(li) * c.d);
-        r.fe_res.push_back((f.local_element(li) + cfe[li]) * c.d);
-      }
-    }
+    test::for_each_fe_entry(*c.fe,
+                            [&](unsigned int li, unsigned int, const dealii::Point<2> &x)
+                            {
+                              if (x[1] < y_lo)
+                                return;
+                              r.fe_raw.push_back(f.local_element(li) * c.d);
+                              r.fe_res.push_back((f.local_element(li) + cfe[li]) * c.d);
+                            });
     for (std::size_t k = 0; k < c.dem.e.size(); ++k)
     {
       if (c.dem.e.y[k] > y_hi || c.dem.e.weight[k] == 0.0)
