@@ -29,7 +29,7 @@ fdc_add_app(specimen_test specimen_test.cc)
 target_link_libraries(specimen_test fem)
 
 fdc_add_app(coupled_slide coupled_slide.cc)
-target_link_libraries(coupled_slide fdc_output)
+target_link_libraries(coupled_slide fdc_output coupling)
 target_compile_definitions(coupled_slide PRIVATE FDC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 fdc_add_app(wave_test wave_test.cc)

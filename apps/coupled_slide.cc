@@ -1,6 +1,8 @@
-// coupled_slide: the sliding scene of the paper's Fig. 1 (DESIGN.md 4). This
-// version runs Model = pure DEM: both blocks are discrete elements with contacts,
-// cold welding and dissipative fracture. Writes OUTPUT_DIR/timeseries.csv,
+// coupled_slide: the sliding scene of the paper's Fig. 1 (DESIGN.md 4). Model =
+// coupled (default): DEM near-surface layers with contacts, cold welding and
+// dissipative fracture on deal.II FE bulk blocks, joined through overlap bands
+// (coupling/coupled_slide.h, DESIGN.md 6). Model = pure DEM: both blocks are
+// discrete elements down to the base and platen rows. Writes OUTPUT_DIR/timeseries.csv,
 // fragments.csv, snapshot_NNNN.h5 + snapshots.xdmf (ParaView), summary.json and PNG
 // pictures (scripts/slide_pictures.py).
 //
@@ -8,12 +10,14 @@
 #include "apps/common/cli.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/slide_parameters.h"
+#include "coupling/coupled_slide.h"
 #include "dem/io_util.h"
 #include "dem/json.h"
 #include "dem/slide.h"
 #include "io/snapshot.h"
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
 #include <chrono>
@@ -34,7 +38,7 @@ namespace
            "lower_in_upper,upper_in_lower,linked_pairs,welding_pairs,breaking_pairs,"
            "unlinked_pairs,touching_pairs,welded_area_m2,broken_area_m2,kinetic_J,elastic_J,"
            "plastic_J,damping_J,fracture_J,friction_J,welding_J,remeasure_J,external_work_J,"
-           "energy_balance_J,max_speed_m_per_s\n";
+           "energy_balance_J,max_speed_m_per_s,approach_m\n";
   }
 
   std::string timeseries_row(const dem::SlideRow &r)
@@ -50,7 +54,7 @@ namespace
        << r.pairs.touching << ',' << r.welded_area << ',' << r.broken_area << ',' << e.kinetic
        << ',' << e.elastic << ',' << e.plastic << ',' << e.damping << ',' << e.fracture << ','
        << e.friction << ',' << e.welding << ',' << e.remeasure << ',' << e.external << ','
-       << e.balance() << ',' << r.max_speed << '\n';
+       << e.balance() << ',' << r.max_speed << ',' << r.approach << '\n';
     return os.str();
   }
 
@@ -89,6 +93,7 @@ namespace
 
 int main(int argc, char **argv)
 {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   auto declare = [](dealii::ParameterHandler &prm)
   {
     app::declare_material(prm);
@@ -106,21 +111,22 @@ int main(int argc, char **argv)
     app::parse_interaction(prm, dem_prm);
     const app::SlideParameters sp = app::parse_slide(prm);
     const app::OutputParameters out = app::parse_output(prm);
-    if (sp.model != "pure DEM")
-      throw std::invalid_argument(
-          "Model/Model = " + sp.model +
-          " is not available in this version: the FE bulk blocks and the handshake zone "
-          "come with issues 5 and 6; use Model/Model = pure DEM");
+    const bool coupled = sp.model == "coupled";
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
 
     dealii::TimerOutput timer(std::cout, dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
     std::unique_ptr<dem::SlideRun> holder;
+    std::unique_ptr<coupling::CoupledSlide> cs;
     {
       dealii::TimerOutput::Scope t(timer, "scene");
-      holder = std::make_unique<dem::SlideRun>(mat, dem_prm, sp.scene, sp.run);
+      if (coupled)
+        cs = std::make_unique<coupling::CoupledSlide>(mat, dem_prm, sp.scene, sp.run, sp.coupling);
+      else
+        holder = std::make_unique<dem::SlideRun>(mat, dem_prm, sp.scene, sp.run);
     }
-    dem::SlideRun &run = *holder;
+    dem::SlideRun &run = cs ? cs->run() : *holder;
+    run.reach_plastic_strain = sp.coupling.plastic_strain;
     const double dt = run.sys.dt();
     const double steps_needed = run.end_time() / dt;
     if (steps_needed > static_cast<double>(sp.max_steps))
@@ -138,11 +144,19 @@ int main(int argc, char **argv)
     std::remove((out.directory + "/.write_test").c_str());
 
     const auto &sc = run.scene;
-    std::printf("coupled_slide: Model = pure DEM, %s, %.4g x %.4g um, d = %.3g um: %zu elements "
+    std::printf("coupled_slide: Model = %s, %s, %.4g x %.4g um, d = %.3g um: %zu elements "
                 "(%zu lower, %zu upper), %zu pairs\n",
-                pe ? "plane strain" : "plane stress", sc.length * 1e6, sp.scene.height * 1e6,
-                dem_prm.element_size * 1e6, run.sys.e.size(), sc.lower_elements,
-                sc.upper_elements, run.sys.p.size());
+                sp.model.c_str(), pe ? "plane strain" : "plane stress", sc.length * 1e6,
+                sp.scene.height * 1e6, dem_prm.element_size * 1e6, run.sys.e.size(),
+                sc.lower_elements, sc.upper_elements, run.sys.p.size());
+    if (cs)
+      std::printf("  coupled: DEM layers of %.3g um below / above the valleys, overlap bands "
+                  "[%.4g, %.4g] and [%.4g, %.4g] um (%zu + %zu multiplier nodes), FE blocks of "
+                  "%zu cells (%zu + %zu pads move with them)\n",
+                  sp.coupling.dem_layer * 1e6, cs->lower.y_fe * 1e6, cs->lower.y_dem * 1e6,
+                  cs->upper.y_dem * 1e6, cs->upper.y_fe * 1e6, cs->lower.hs->n_multipliers(),
+                  cs->upper.hs->n_multipliers(), cs->fe_cells(), cs->lower.pads.size(),
+                  cs->upper.pads.size());
     std::printf("  surfaces: Sm %.2f / %.2f um (requested %.2f), Rmax %.2f / %.2f um (requested "
                 "%.2f), %zu / %zu asperities\n",
                 sc.lower.sm * 1e6, sc.upper.sm * 1e6, sp.scene.sm * 1e6, sc.lower.rmax * 1e6,
@@ -227,7 +241,7 @@ int main(int argc, char **argv)
       if (last)
         break;
       {
-        dealii::TimerOutput::Scope t(timer, "DEM steps");
+        dealii::TimerOutput::Scope t(timer, coupled ? "steps (DEM + FE + coupling)" : "DEM steps");
         run.step_to_next_output();
       }
       ++out_index;
@@ -260,7 +274,7 @@ int main(int argc, char **argv)
     const double balance_err =
         lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
     dem::JsonObject j;
-    j.text("model", "pure DEM")
+    j.text("model", sp.model)
         .text("plane_state", pe ? "plane strain" : "plane stress")
         .num("length_m", sc.length)
         .num("height_m", sp.scene.height)
@@ -304,7 +318,80 @@ int main(int argc, char **argv)
         .run(run.sys.e.size(), run.sys.step_count, wall,
              static_cast<double>(run.sys.step_count) * static_cast<double>(run.sys.e.size()) /
                  wall);
+    if (run.press_only())
+    {
+      // the pressed contact (equivalence of coupled and pure DEM): the approach of
+      // the top averaged over the last tenth of the hold (what is left of the
+      // oscillation averages out) and the contact forces along X in bins of 2 d
+      const std::size_t n = rows.size(), n0 = n - std::max<std::size_t>(1, n / 10);
+      double a = 0;
+      for (std::size_t k = n0; k < n; ++k)
+        a += rows[k].approach;
+      a /= static_cast<double>(n - n0);
+      const std::size_t bins = std::max<std::size_t>(1, sc.nx / 2);
+      const std::vector<double> cf = run.contact_forces(bins);
+      std::ostringstream os;
+      os.precision(10);
+      os << "x_m,contact_force_N\n";
+      double total = 0;
+      for (std::size_t b = 0; b < bins; ++b)
+        os << (static_cast<double>(b) + 0.5) * sc.length / static_cast<double>(bins) << ','
+           << cf[b] << '\n', total += cf[b];
+      dem::write_file_atomic(out.directory + "/contact_forces.csv", os.str());
+      j.num("press_hold_time_s", sp.run.press_hold)
+          .num("normal_approach_m", a)
+          .num("contact_force_total_N", total);
+      std::printf("  pressed contact: approach %.6g um (mean of the last tenth), contact force "
+                  "%.6g N (applied %.6g N)\n",
+                  a * 1e6, total, sp.scene.pressure * sc.area);
+    }
+    // how deep damage reached below (above) each surface's extreme valley: what the
+    // DEM layer must hold (negative: only inside the asperities; none: -1)
+    for (bool lo : {true, false})
+    {
+      const dem::DamageReach r = run.reach_depth(lo);
+      const std::string b = lo ? "lower" : "upper";
+      auto depth = [](double v) { return v < -1e299 ? -1.0 : v; };
+      j.num(b + "_plastic_depth_m", depth(r.plastic))
+          .num(b + "_welding_depth_m", depth(r.welding))
+          .num(b + "_fracture_depth_m", depth(r.fracture));
+    }
+    std::string thin;
+    if (cs)
+    {
+      const double tw = cs->time_fe + cs->time_dem + cs->time_coupling;
+      auto margin = [](double v) { return std::isfinite(v) ? v : -1.0; };
+      const auto ml = cs->margins(true), mu = cs->margins(false);
+      thin = cs->thin_layer_message();
+      j.num("dem_layer_thickness_m", sp.coupling.dem_layer)
+          .num("overlap_height_m", cs->lower.w->height())
+          .text("weight_function",
+                sp.coupling.shape == coupling::WeightShape::linear ? "linear" : "cosine")
+          .num("fine_damping_per_s", sp.coupling.fine_damping)
+          .num("fe_cells", static_cast<double>(cs->fe_cells()))
+          .num("lower_band_dem_end_m", cs->lower.y_dem)
+          .num("upper_band_dem_end_m", cs->upper.y_dem)
+          .num("lower_damage_margin_m", margin(ml.min()))
+          .num("upper_damage_margin_m", margin(mu.min()))
+          .num("safe_distance_m", sp.coupling.safe_distance * dem_prm.element_size)
+          .flag("dem_layer_too_thin", cs->layer_too_thin())
+          .num("constraint_residual", cs->residual())
+          .num("max_constraint_violation", cs->max_violation)
+          .num("time_share_dem", tw > 0 ? cs->time_dem / tw : 0)
+          .num("time_share_fem", tw > 0 ? cs->time_fe / tw : 0)
+          .num("time_share_coupling", tw > 0 ? cs->time_coupling / tw : 0);
+    }
     dem::write_file_atomic(out.directory + "/summary.json", j.str());
+    if (cs)
+    {
+      const double tw = cs->time_fe + cs->time_dem + cs->time_coupling;
+      std::printf("  coupled step: DEM %.1f %%, FEM %.1f %%, coupling %.1f %% of %.1f s; "
+                  "constraint residual %.2g\n",
+                  100 * cs->time_dem / tw, 100 * cs->time_fe / tw, 100 * cs->time_coupling / tw,
+                  tw, cs->residual());
+      if (!thin.empty())
+        std::printf("\n  %s\n  (summary.json: dem_layer_too_thin = true)\n\n", thin.c_str());
+    }
     std::printf("\nsummary: slide %.4g um in %zu steps, %.1f s, %.3g element-steps/s\n"
                 "  mean COF by thirds of the slide %.3f / %.3f / %.3f, final window mean %.3f\n"
                 "  fragments %zu (load-carrying %zu, rolling %zu, wedges %zu, transfer %zu), "

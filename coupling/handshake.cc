@@ -67,7 +67,11 @@ namespace coupling
     std::size_t band = 0;
     for (std::size_t k = 0; k < e.size(); ++k)
     {
+      // weights multiply: a second band (the other body of a sliding scene) leaves
+      // the first's untouched (each is 1 outside its band)
       const double wk = w.dem_cell_weight(e.y[k], row);
+      if (e.weight[k] == 0.0)
+        continue; // a pad of another band
       if (!(wk > 1e-12))
       {
         if (!pads)
@@ -85,7 +89,7 @@ namespace coupling
         e.elastic[k] = 1;
         continue;
       }
-      e.weight[k] = wk;
+      e.weight[k] *= wk;
       e.mass[k] *= wk, e.inv_mass[k] = 1.0 / e.mass[k];
       e.inertia[k] *= wk, e.inv_inertia[k] = 1.0 / e.inertia[k];
       if (wk < 1.0)
@@ -96,7 +100,7 @@ namespace coupling
       }
     }
     for (std::size_t k = 0; k < s.p.size(); ++k)
-      s.p.weight[k] = w.dem_weight(0.5 * (e.y[s.p.i[k]] + e.y[s.p.j[k]]));
+      s.p.weight[k] *= w.dem_weight(0.5 * (e.y[s.p.i[k]] + e.y[s.p.j[k]]));
     return band;
   }
 

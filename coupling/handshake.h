@@ -46,7 +46,8 @@ namespace coupling
   /// Elements wholly on the FE side (weight 0) are pads if `pads` is given (they
   /// complete the neighbourhood of the band's first rows, carry no force and
   /// must move with the FE), an error otherwise. Returns the number of elements
-  /// with 0 < weight < 1.
+  /// with 0 < weight < 1. Weights multiply (elements and pairs start at 1), so two
+  /// bands in one system, each 1 outside itself, may be applied one after the other.
   std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
                                 std::vector<std::size_t> *pads = nullptr);
 
@@ -91,6 +92,10 @@ namespace coupling
     std::size_t n_band_elements() const { return band_.size(); }
     /// One coupled step: FE trial, DEM trial, multipliers, corrections.
     void step();
+    /// Sets the pads' velocities so that the DEM's next drift carries them onto
+    /// the FE's current displacement and rotation (after the FE step, before
+    /// the DEM's; step() does this).
+    void move_pads();
 
   private:
     /// g = B v_fe - C v_dem for one component (vfe: per FE local entry).
@@ -129,7 +134,6 @@ namespace coupling
     std::vector<Pad> pads_;
     int pad_group_ = -1;
     std::vector<Node> pad_nodes_;
-    void move_pads();
     void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                            std::vector<double> &vdy);
     std::vector<double> fe_dv_;

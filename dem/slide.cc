@@ -7,7 +7,8 @@
 namespace dem
 {
   SlideRun::SlideRun(const Material &mat, const DEMParameters &dem,
-                     const SlideSceneParameters &sp, const SlideRunParameters &rp)
+                     const SlideSceneParameters &sp, const SlideRunParameters &rp,
+                     const SlideCut *cut)
       : scene_prm(sp)
       , run_prm(rp)
   {
@@ -18,17 +19,38 @@ namespace dem
           "Output/Output interval must lie in (0, Run/Sliding distance]");
     sys.material = mat;
     sys.prm = dem;
-    scene = build_slide_scene(sys, sp);
+    scene = build_slide_scene(sys, sp, cut);
+    sys.record_events = true; // the damage reach (observe() clears them)
     // the base reaches the sliding distance after the speed ramp (which moves it by
     // speed * ramp / 2) plus the rest at full speed
     t_end_ = scene.slide_start + 0.5 * sp.speed_ramp + rp.sliding_distance / sp.speed;
     dt_out_ = rp.output_interval / sp.speed;
+    if (rp.press_hold > 0)
+    {
+      // press only: the base holds still (the coupled model prescribes 0 itself)
+      t_end_ = sp.pressure_ramp + rp.press_hold;
+      dt_out_ = t_end_ / 200.0;
+      if (!cut)
+        sys.groups[scene.base].vx = 0.0;
+    }
+    else if (!(rp.press_hold >= 0))
+      throw std::invalid_argument("Run/Press hold time must be >= 0 s");
     next_out_ = dt_out_;
+    if (!cut)
+      platen_y0_ = sys.e.y[sys.groups[scene.platen].members.front()];
   }
 
   void SlideRun::step_to_next_output()
   {
     const double target = std::min(next_out_, t_end_);
+    if (coupling)
+    {
+      while (sys.time < target - 0.5 * sys.dt())
+        coupling->step();
+      distance_ = coupling->base_displacement();
+      next_out_ += dt_out_;
+      return;
+    }
     const std::size_t b0 = sys.groups[scene.base].members.front();
     while (sys.time < target - 0.5 * sys.dt())
     {
@@ -36,6 +58,65 @@ namespace dem
       distance_ += sys.e.dx[b0];
     }
     next_out_ += dt_out_;
+  }
+
+  void SlideRun::update_reach()
+  {
+    const double ymid = 0.5 * (scene.lower_valley + scene.upper_valley);
+    auto mark = [&](double y, double DamageReach::*what)
+    {
+      if (y < ymid)
+        reach_lower.*what = std::min(reach_lower.*what, y);
+      else
+        reach_upper.*what = std::max(reach_upper.*what, y);
+    };
+    for (std::size_t k = 0; k < sys.e.n_local; ++k)
+      if (sys.e.eps_p[k] > reach_plastic_strain)
+        mark(sys.e.y[k], &DamageReach::plastic);
+    for (const BondEvent &ev : sys.events)
+    {
+      const double y = 0.5 * (sys.e.y[static_cast<std::size_t>(ev.i)] +
+                              sys.e.y[static_cast<std::size_t>(ev.j)]);
+      const bool weld = ev.kind == BondEvent::weld_started || ev.kind == BondEvent::weld_completed;
+      mark(y, weld ? &DamageReach::welding : &DamageReach::fracture);
+    }
+    sys.events.clear();
+  }
+
+  std::vector<double> SlideRun::contact_forces(std::size_t bins) const
+  {
+    std::vector<double> f(bins, 0.0);
+    const double L = scene.length;
+    for (std::size_t k = 0; k < sys.p.size(); ++k)
+    {
+      const std::size_t a = static_cast<std::size_t>(sys.p.i[k]),
+                        b = static_cast<std::size_t>(sys.p.j[k]);
+      if (sys.p.stage[k] != static_cast<std::uint8_t>(PairStage::unlinked) ||
+          sys.e.origin[a] == sys.e.origin[b])
+        continue;
+      const double fn = -0.5 * (sys.p.s_ij[k] + sys.p.s_ji[k]) * sys.p.area0[k] * sys.p.weight[k];
+      if (!(fn > 0))
+        continue;
+      double dx = sys.e.x[b] - sys.e.x[a], dy = sys.e.y[b] - sys.e.y[a];
+      sys.box.nearest_image(dx, dy);
+      double x = sys.e.x[a] + 0.5 * dx;
+      x -= L * std::floor(x / L);
+      const auto bin = std::min(bins - 1, static_cast<std::size_t>(x / L * static_cast<double>(bins)));
+      f[bin] += fn;
+    }
+    return f;
+  }
+
+  DamageReach SlideRun::reach_depth(bool lower) const
+  {
+    auto depth = [&](double y)
+    {
+      if (std::abs(y) > 1e299)
+        return -1e300;
+      return lower ? scene.lower_valley - y : y - scene.upper_valley;
+    };
+    const DamageReach &r = lower ? reach_lower : reach_upper;
+    return DamageReach{depth(r.plastic), depth(r.welding), depth(r.fracture)};
   }
 
   BodyAnalysis SlideRun::analysis() const
@@ -53,6 +134,12 @@ namespace dem
     const BoundaryGroup &g = sys.groups[scene.platen];
     r.fn = g.reaction_y;
     r.ft = g.reaction_x;
+    r.approach = platen_y0_ - sys.e.y[g.members.front()];
+    if (coupling)
+    {
+      coupling->platen_forces(r.fn, r.ft);
+      r.approach = coupling->top_approach();
+    }
     // COF only once the platen carries a load (1 % of the requested force)
     const double target = scene_prm.pressure * scene.area;
     r.cof = r.fn > 0.01 * target ? r.ft / r.fn : 0.0;
@@ -81,7 +168,10 @@ namespace dem
     r.broken_area = sys.bonds.broken_area;
     for (std::size_t k = 0; k < sys.e.n_local; ++k)
       r.max_speed = std::max(r.max_speed, std::hypot(sys.e.vx[k], sys.e.vy[k]));
+    update_reach();
     r.energy = sys.energy_report();
+    if (coupling)
+      coupling->add_energies(r.energy);
     rows.push_back(r);
     return rows.back();
   }

@@ -18,12 +18,16 @@ namespace dem
     double output_interval = 1e-6;    ///< sliding distance between output points, m
     double fragment_threshold = 0.5;  ///< k_link above which a pair joins a piece
     unsigned int cof_window = 100;    ///< output points of the COF window mean
+    /// > 0: press only (issue 6's equivalence test): the base does not slide, the
+    /// run lasts the pressure ramp plus this hold time (s), 200 output rows
+    double press_hold = 0.0;
   };
 
   struct SlideRow
   {
     double time = 0, distance = 0;  ///< s; slide of the base, m
     double fn = 0, ft = 0;          ///< platen normal and tangential reaction, N
+    double approach = 0;            ///< downward displacement of the top, m
     double cof = 0, cof_mean = 0;   ///< F_t / F_n and its window mean
     std::size_t fragments = 0, load_carrying = 0, rolling = 0, wedges = 0, transfer = 0;
     double mean_fragment_elements = 0;
@@ -34,11 +38,42 @@ namespace dem
     EnergyReport energy;
   };
 
+  /// What another model adds to a sliding run (the coupled model,
+  /// coupling/coupled_slide.h): it steps everything, holds the base and carries
+  /// the normal load.
+  class SlideCoupling
+  {
+  public:
+    virtual ~SlideCoupling() = default;
+    /// One time step of everything (it must step the DEM system once).
+    virtual void step() = 0;
+    /// X displacement of the base so far, m.
+    virtual double base_displacement() const = 0;
+    /// Normal and tangential force on the top (N, thickness d), as the platen's.
+    virtual void platen_forces(double &fn, double &ft) const = 0;
+    /// Downward displacement of the top so far, m.
+    virtual double top_approach() const = 0;
+    /// Adds the other model's energies (J, thickness d) to the DEM's.
+    virtual void add_energies(EnergyReport &r) const = 0;
+  };
+
+  /// How far damage reached into one body so far (issue 6's thin-layer check,
+  /// issue 7's smallest model): the extreme Y of an element with plastic strain
+  /// above SlideRun::reach_plastic_strain, and of the pairs that welded or broke
+  /// (midpoints): the lowest Y in the lower body, the highest in the upper one.
+  /// +-1e300: nothing yet.
+  struct DamageReach
+  {
+    double plastic, welding, fracture;
+  };
+
   class SlideRun
   {
   public:
+    /// cut: the coupled model's (slide_scene.h); then set `coupling` before stepping.
     SlideRun(const Material &mat, const DEMParameters &dem, const SlideSceneParameters &scene,
-             const SlideRunParameters &run);
+             const SlideRunParameters &run, const SlideCut *cut = nullptr);
+    SlideCoupling *coupling = nullptr;
 
     System sys;
     SlideScene scene;
@@ -56,11 +91,25 @@ namespace dem
     /// analysis is kept: last_analysis()).
     const SlideRow &observe();
     const BodyAnalysis &last_analysis() const { return last_; }
+    /// Updated by observe() (from the plastic strains and the bond events since
+    /// the last call); the bodies are split at the middle between the valleys.
+    DamageReach reach_lower{1e300, 1e300, 1e300}, reach_upper{-1e300, -1e300, -1e300};
+    double reach_plastic_strain = 1e-4;
+    /// Depth of the reach below the lower surface's lowest valley (lower) or above
+    /// the upper one's highest (upper), m; negative: only inside the asperities;
+    /// -1e300 if none.
+    DamageReach reach_depth(bool lower) const;
     /// The body and fragment analysis of the current state.
     BodyAnalysis analysis() const;
+    /// Normal force (N, compression > 0) of the contacts between material of the
+    /// two bodies, summed over `bins` equal bins along X.
+    std::vector<double> contact_forces(std::size_t bins) const;
+    bool press_only() const { return run_prm.press_hold > 0; }
 
   private:
+    void update_reach();
     double distance_ = 0.0, t_end_ = 0.0, dt_out_ = 0.0, next_out_ = 0.0;
+    double platen_y0_ = 0.0;
     BodyAnalysis last_;
   };
 } // namespace dem

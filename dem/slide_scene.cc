@@ -9,9 +9,8 @@
 
 namespace dem
 {
-  SlideScene build_slide_scene(System &s, const SlideSceneParameters &sp)
+  SlideGeometry slide_geometry(double d, const SlideSceneParameters &sp)
   {
-    const double d = s.prm.element_size;
     auto fail = [](const std::string &m) { throw std::invalid_argument(m); };
     if (!(sp.length > 0) || !(sp.height > 0))
       fail("Scene/Length and Scene/Height must be > 0");
@@ -19,9 +18,9 @@ namespace dem
       fail("Loading/Pressure must be > 0 Pa");
     if (!(sp.speed > 0))
       fail("Loading/Sliding speed must be > 0 m/s");
-    const HexGeometry g(d, s.material.density);
     const double dy = d * std::sqrt(3.0) / 2.0;
-    SlideScene sc;
+    SlideGeometry sc;
+    sc.row = dy;
     sc.nx = static_cast<std::size_t>(std::lround(sp.length / d));
     sc.ny = static_cast<std::size_t>(std::floor(sp.height / dy)) + 1;
     if (sc.nx < 8)
@@ -32,10 +31,9 @@ namespace dem
       fail("Scene/Asperity spacing must lie in (0, Scene/Length]");
     if (!(sp.rmax > 0))
       fail("Scene/Asperity height must be > 0");
-    const SurfaceProfile lower = make_profile(sc.length, sp.sm, sp.rmax, sp.seed);
-    const SurfaceProfile upper = make_profile(sc.length, sp.sm, sp.rmax, sp.seed + 1);
-    sc.lower = measure_profile(lower);
-    sc.upper = measure_profile(upper);
+    sc.lower = make_profile(sc.length, sp.sm, sp.rmax, sp.seed);
+    sc.upper = make_profile(sc.length, sp.sm, sp.rmax, sp.seed + 1);
+    const SurfaceProfile &lower = sc.lower, &upper = sc.upper;
     // the upper surface is placed so that the surfaces are gap * d apart where they
     // come closest: y_l(x) = y0 + z_l(x), y_u(x) = y0 + c - z_u(x)
     double c = 0.0;
@@ -45,10 +43,27 @@ namespace dem
       c = std::max(c, lower(x) + upper(x));
     }
     c += sp.gap * d;
-    const double h_total = static_cast<double>(sc.ny - 1) * dy;
-    const double y0 = 0.5 * (h_total - c);
+    sc.h_total = static_cast<double>(sc.ny - 1) * dy;
+    sc.c = c;
+    sc.y0 = 0.5 * (sc.h_total - c);
+    return sc;
+  }
+
+  SlideScene build_slide_scene(System &s, const SlideSceneParameters &sp, const SlideCut *cut)
+  {
+    const double d = s.prm.element_size;
+    auto fail = [](const std::string &m) { throw std::invalid_argument(m); };
+    const SlideGeometry geo = slide_geometry(d, sp);
+    const double dy = geo.row, h_total = geo.h_total, y0 = geo.y0, c = geo.c;
+    const SurfaceProfile &lower = geo.lower, &upper = geo.upper;
+    SlideScene sc;
+    sc.nx = geo.nx, sc.ny = geo.ny, sc.length = geo.length, sc.area = geo.area;
+    sc.lower_valley = y0, sc.upper_valley = y0 + c;
+    sc.lower = measure_profile(lower);
+    sc.upper = measure_profile(upper);
+    const HexGeometry g(d, s.material.density);
     const double margin = (static_cast<double>(std::max(sp.base_rows, sp.platen_rows)) + 8) * dy;
-    if (y0 < margin)
+    if (!cut && y0 < margin)
     {
       std::ostringstream os;
       os << "Scene/Asperity height = " << sp.rmax
@@ -68,10 +83,11 @@ namespace dem
     {
       row_of[k] = k / sc.nx;
       const double x = all.x[k], y = all.y[k];
+      const double lo = cut ? cut->lower : -1e300, hi = cut ? cut->upper : 1e300;
       if (y <= y0 + lower(x))
-        keep[k] = 1, all.origin[k] = static_cast<std::uint8_t>(Origin::lower);
+        keep[k] = y >= lo, all.origin[k] = static_cast<std::uint8_t>(Origin::lower);
       else if (y >= y0 + c - upper(x))
-        keep[k] = 1, all.origin[k] = static_cast<std::uint8_t>(Origin::upper);
+        keep[k] = y <= hi, all.origin[k] = static_cast<std::uint8_t>(Origin::upper);
     }
     {
       std::size_t m = 0;
@@ -91,6 +107,17 @@ namespace dem
     s.box.periodic_y = false;
     link_neighbours(s.e, s.p, s.box, g, true);
 
+    sc.slide_start = sp.pressure_ramp;
+    if (cut)
+    {
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+        ++(s.e.origin[k] == static_cast<std::uint8_t>(Origin::lower) ? sc.lower_elements
+                                                                       : sc.upper_elements);
+      if (cut->prepare)
+        cut->prepare(s, sc);
+      s.setup();
+      return sc;
+    }
     BoundaryGroup base, top;
     base.name = "base";
     base.kind = GroupKind::kinematic;
@@ -119,7 +146,6 @@ namespace dem
     }
     sc.base = s.add_group(base);
     sc.platen = s.add_group(top);
-    sc.slide_start = sp.pressure_ramp;
     s.setup();
     return sc;
   }

@@ -44,7 +44,8 @@ namespace fem
       return os.str();
     }
 
-    /// Row heights from the fine face outwards: face, face r, face r^2, ... capped
+    /// Row heights from the fine face outwards: uniform_rows (at least one) rows
+    /// of the face height, then face r, face r^2, ... capped
     /// at max; the last (coarsest) row absorbs the remainder so that they sum to H
     /// (it ends between 0.5 and 1.5 of its neighbour).
     std::vector<double> graded_rows(const MeshParameters &mp)
@@ -52,17 +53,19 @@ namespace fem
       std::vector<double> hs;
       const double H = mp.height;
       const double h0 = mp.face_height > 0 ? mp.face_height : mp.face_size;
-      if (mp.fine_face == FineFace::none || mp.growth_ratio == 1.0)
+      if (mp.fine_face == FineFace::none || (mp.growth_ratio == 1.0 && mp.uniform_rows == 0))
       {
         const unsigned int n = std::max(1u, static_cast<unsigned int>(std::lround(H / h0)));
         return std::vector<double>(n, H / n);
       }
       double sum = 0, h = h0;
+      unsigned int n = 0;
       while (sum < H * (1 - 1e-12))
       {
         hs.push_back(std::min(h, mp.max_size));
         sum += hs.back();
-        h *= mp.growth_ratio;
+        if (++n >= mp.uniform_rows)
+          h *= mp.growth_ratio;
       }
       const double excess = sum - H;
       if (hs.size() > 1 && hs.back() - excess < 0.5 * hs[hs.size() - 2])

@@ -27,6 +27,9 @@ namespace fem
     /// follow the DEM rows (d sqrt(3)/2 apart) in an overlap band.
     double face_height = 0.0;
     double growth_ratio = 1.2; ///< >= 1
+    /// Rows of the face height next to the fine face before the grading starts
+    /// (an overlap band's rows must follow the DEM rows; 0 and 1 are the same).
+    unsigned int uniform_rows = 0;
     double max_size = 16e-6;   ///< cap of the cell height, m (>= face_size)
     FineFace fine_face = FineFace::top;
     bool periodic = true; ///< periodic in X (left and right faces joined)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the built-in default scene (see README): the quick sliding scene
-# (parameters/slide_quick.prm), pure DEM, plane stress.
+# (parameters/slide_quick.prm), coupled (DEM layers on FE blocks), plane stress.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/setup.sh"

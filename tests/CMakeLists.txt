@@ -68,7 +68,7 @@ add_test(NAME dt_above_bound_refused
 
 # Issue 4: coupled_slide on a small scene; bad input
 set(SLIDE $<TARGET_FILE:coupled_slide>)
-set(SLIDE_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=50e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
+set(SLIDE_SMALL "--set;Model/Model=pure DEM;--set;Scene/Length=60e-6;--set;Scene/Height=50e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
 add_test(NAME coupled_slide_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide
     "-DARGS=${SLIDE_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
@@ -85,11 +85,41 @@ function(fdc_bad_slide name msg)
       "-DARGS=${ARGN};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_bad_slide_${name};${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
       -DEXPECT_FAIL=ON "-DEXPECT_MSG=${msg}" -P ${SCENE}/run_app_check.cmake)
 endfunction()
-fdc_bad_slide(rmax "Scene/Asperity height" "--set;Scene/Asperity height=25e-6")
+fdc_bad_slide(rmax "Scene/Asperity height" "--set;Scene/Asperity height=80e-6")
+fdc_bad_slide(rmax_pure_dem "Scene/Asperity height" "--set;Model/Model=pure DEM;--set;Scene/Asperity height=80e-6")
 fdc_bad_slide(pressure "Loading/Pressure" "--set;Loading/Pressure=0")
 fdc_bad_slide(speed "Loading/Sliding speed" "--set;Loading/Sliding speed=-5")
 fdc_bad_slide(distance "Run/Max steps" "--set;Run/Max steps=1000")
-fdc_bad_slide(coupled "Model/Model = coupled" "--set;Model/Model=coupled")
+fdc_bad_slide(layer "Coupling/DEM layer thickness" "--set;Coupling/DEM layer thickness=60e-6")
+fdc_bad_slide(odd_length "Scene/Length" "--set;Scene/Length=62e-6")
+fdc_bad_slide(max_cell "Coupling/FE max cell size" "--set;Coupling/FE max cell size=1e-6")
+
+# Issue 6: coupled_slide with Model = coupled (the default of slide_quick.prm)
+set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
+add_test(NAME coupled_slide_coupled_small_run
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled
+    "-DARGS=${COUPLED_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_FILES=timeseries.csv;fragments.csv;summary.json;snapshots.xdmf;cof.png"
+    "-DEXPECT_JSON=\"model\": \"coupled\";\"fe_cells\": [1-9];\"constraint_residual\": [0-9.]+e-1[0-9];\"time_share_fem\": 0[.][0-9];\"mean_cof_first_third\""
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME coupled_slide_coupled_deterministic
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} "-DARGS=${COUPLED_SMALL};--set;Output/Picture=false"
+    -DPRM=${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled_det
+    -DFILE=timeseries.csv -P ${SCENE}/deterministic_app.cmake)
+# the too-thin-layer warning: fires on a 2 um layer (damage in the asperities is
+# within 4 d of the band), not on the default quick scene (plastic work reached
+# 3.9 um below the valleys in 40 um of pure-DEM sliding, the layer is 16 um)
+add_test(NAME coupled_slide_thin_layer_warning
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_thin
+    "-DARGS=${COUPLED_SMALL};--set;Coupling/DEM layer thickness=2e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_thin;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_OUTPUT=WARNING: the DEM layer is too thin"
+    "-DEXPECT_JSON=\"dem_layer_too_thin\": true"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME coupled_slide_default_scene_no_warning
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default
+    "-DARGS=--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0,4e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_JSON=\"dem_layer_too_thin\": false"
+    -P ${SCENE}/run_app_check.cmake)
 add_test(NAME bad_slide_unwritable_output
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=/dev/null/fdc
     "-DARGS=--set;Output/Directory=/dev/null/fdc;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"

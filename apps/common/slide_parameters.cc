@@ -22,10 +22,43 @@ namespace app
     const dem::SlideRunParameters r;
     {
       Subsection sub(prm, "Model");
-      prm.declare_entry("Model", "pure DEM", Patterns::Selection("pure DEM|coupled"),
-                        "pure DEM: both blocks are discrete elements (this version). coupled: "
-                        "DEM near-surface layers on deal.II bulk blocks through an overlap zone "
-                        "(needs the FE bulk and the handshake zone, not in this version).");
+      prm.declare_entry("Model", "coupled", Patterns::Selection("pure DEM|coupled"),
+                        "coupled: DEM near-surface layers (Coupling/DEM layer thickness) on "
+                        "deal.II FE bulk blocks, joined through overlap bands; the FE carries "
+                        "the base speed and the pressure. pure DEM: both blocks are discrete "
+                        "elements to the base and platen rows (the same scene, for comparison).");
+    }
+    {
+      const coupling::CoupledSlideParameters c;
+      Subsection sub(prm, "Coupling");
+      prm.declare_entry("DEM layer thickness", num(c.dem_layer), Patterns::Double(0),
+                        "DEM-only material between each surface's extreme valley and its overlap "
+                        "band, in m (>= 0; rounded down to DEM rows). Damage must stay "
+                        "Safe distance away from the band.");
+      prm.declare_entry("Overlap cells", num(c.overlap_cells), Patterns::Integer(1, 64),
+                        "Height of each overlap band in FE cell rows (each 2 DEM rows = d sqrt(3) "
+                        "high), count 1..64.");
+      prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
+                        "FE weight across the band: linear (default) or cosine. Cosine was "
+                        "unstable in the coupled vibration test (docs/coupling.md).");
+      prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
+                        "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
+                        "0 = off). Needed: undamped, a mode on the band's FE-end row grew "
+                        "without bound in the quick sliding scene; 1e9 held it and costs a long "
+                        "wave < 1e-3 of its energy (docs/coupling.md).");
+      prm.declare_entry("FE growth ratio", num(c.growth_ratio), Patterns::Double(1, 4),
+                        "Ratio of successive FE cell heights away from the band, 1..4.");
+      prm.declare_entry("FE max cell size", num(c.max_cell), Patterns::Double(0),
+                        "Cap of the FE cell height in m (>= 2 DEM/Element size).");
+      prm.declare_entry("Safe distance", num(c.safe_distance), Patterns::Double(0, 1000),
+                        "The thin-layer warning fires when plastic work, welding or fracture "
+                        "comes within this many element sizes d of an overlap band (0..1000).");
+      prm.declare_entry("Plastic strain threshold", num(c.plastic_strain), Patterns::Double(0, 1),
+                        "An element counts as plastically worked (damage reach, thin-layer "
+                        "warning; both models) above this equivalent plastic strain, 0..1 "
+                        "(default: the conventional 0.2 % proof strain).");
+      prm.declare_entry("B-bar", c.bbar ? "true" : "false", Patterns::Bool(),
+                        "Mean dilatation (B-bar) in the FE blocks in plane strain.");
     }
     {
       Subsection sub(prm, "Scene");
@@ -65,6 +98,10 @@ namespace app
       Subsection sub(prm, "Run");
       prm.declare_entry("Sliding distance", num(r.sliding_distance), Patterns::Double(),
                         "Slide of the base to run, in m (> 0; paper: up to 900e-6).");
+      prm.declare_entry("Press hold time", "0", Patterns::Double(0),
+                        "> 0: press only (no sliding; the equivalence test of coupled and pure "
+                        "DEM): the run lasts Loading/Pressure ramp plus this hold, in s, and "
+                        "writes contact_forces.csv and the normal approach (>= 0; 0 = slide).");
       prm.declare_entry("Max steps", "1000000000", Patterns::Integer(1),
                         "Upper limit on time steps: a sliding distance that needs more is refused "
                         "before the run starts (count).");
@@ -89,6 +126,20 @@ namespace app
       Subsection sub(prm, "Model");
       p.model = prm.get("Model");
     }
+    {
+      Subsection sub(prm, "Coupling");
+      coupling::CoupledSlideParameters &c = p.coupling;
+      c.dem_layer = prm.get_double("DEM layer thickness");
+      c.overlap_cells = static_cast<unsigned int>(prm.get_integer("Overlap cells"));
+      c.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
+                                                       : coupling::WeightShape::linear;
+      c.fine_damping = prm.get_double("Fine damping");
+      c.growth_ratio = prm.get_double("FE growth ratio");
+      c.max_cell = prm.get_double("FE max cell size");
+      c.safe_distance = prm.get_double("Safe distance");
+      c.bbar = prm.get_bool("B-bar");
+      c.plastic_strain = prm.get_double("Plastic strain threshold");
+    }
     dem::SlideSceneParameters &s = p.scene;
     {
       Subsection sub(prm, "Scene");
@@ -112,6 +163,7 @@ namespace app
       Subsection sub(prm, "Run");
       p.run.sliding_distance = positive(prm, "Run", "Sliding distance", "m");
       p.max_steps = static_cast<unsigned long>(prm.get_integer("Max steps"));
+      p.run.press_hold = prm.get_double("Press hold time");
     }
     {
       Subsection sub(prm, "Output");

@@ -1,7 +1,8 @@
 // ParameterHandler declarations of the sliding scene (coupled_slide): subsections
-// Model, Scene, Loading, Run, and Output's sliding entries.
+// Model, Scene, Loading, Run, Coupling, and Output's sliding entries.
 #pragma once
 
+#include "coupling/parameters.h"
 #include "dem/slide.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -20,7 +21,8 @@ namespace app
 
   struct SlideParameters
   {
-    std::string model = "pure DEM";
+    std::string model = "coupled";
+    coupling::CoupledSlideParameters coupling; ///< subsection Coupling (Model = coupled)
     dem::SlideSceneParameters scene;
     dem::SlideRunParameters run;
     SlideOutputParameters out;

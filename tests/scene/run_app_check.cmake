@@ -1,6 +1,7 @@
 # Runs an app and checks its exit code and output files.
 #   -DAPP=... -DARGS="a;b;c" -DEXPECT_FAIL=ON|OFF -DOUTDIR=... -DEXPECT_FILES="f1;f2" -DEXPECT_MSG=...
 #   -DEXPECT_JSON="regex1;regex2" (each must match OUTDIR/summary.json)
+#   -DEXPECT_OUTPUT=regex (must match the app's standard output)
 file(REMOVE_RECURSE "${OUTDIR}")
 execute_process(COMMAND ${APP} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
@@ -23,6 +24,9 @@ else()
       message(FATAL_ERROR "missing output ${OUTDIR}/${f}")
     endif()
   endforeach()
+  if(DEFINED EXPECT_OUTPUT AND NOT "${out}" MATCHES "${EXPECT_OUTPUT}")
+    message(FATAL_ERROR "the output does not contain '${EXPECT_OUTPUT}'")
+  endif()
   if(DEFINED EXPECT_JSON)
     file(READ "${OUTDIR}/summary.json" json)
     foreach(re ${EXPECT_JSON})
