@@ -321,15 +321,11 @@ int main(int argc, char **argv)
     if (run.press_only())
     {
       // the pressed contact (equivalence of coupled and pure DEM): the approach of
-      // the top averaged over the last tenth of the hold (what is left of the
-      // oscillation averages out) and the contact forces along X in bins of 2 d
-      const std::size_t n = rows.size(), n0 = n - std::max<std::size_t>(1, n / 10);
-      double a = 0;
-      for (std::size_t k = n0; k < n; ++k)
-        a += rows[k].approach;
-      a /= static_cast<double>(n - n0);
-      const std::size_t bins = std::max<std::size_t>(1, sc.nx / 2);
-      const std::vector<double> cf = run.contact_forces(bins);
+      // the top and the contact forces along X in bins of 2 d, averaged over the
+      // last tenth of the run (SlideRun)
+      const double a = run.mean_approach();
+      const std::vector<double> cf = run.mean_contact_forces();
+      const std::size_t bins = cf.size();
       std::ostringstream os;
       os.precision(10);
       os << "x_m,contact_force_N\n";
@@ -341,8 +337,8 @@ int main(int argc, char **argv)
       j.num("press_hold_time_s", sp.run.press_hold)
           .num("normal_approach_m", a)
           .num("contact_force_total_N", total);
-      std::printf("  pressed contact: approach %.6g um (mean of the last tenth), contact force "
-                  "%.6g N (applied %.6g N)\n",
+      std::printf("  pressed contact (means over the last tenth): approach %.6g um, contact "
+                  "force %.6g N (applied %.6g N)\n",
                   a * 1e6, total, sp.scene.pressure * sc.area);
     }
     // how deep damage reached below (above) each surface's extreme valley: what the

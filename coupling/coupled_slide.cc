@@ -99,6 +99,7 @@ namespace coupling
     fp.plane_state = dem_prm.plane_state;
     fp.time_step = s.dt();
     fp.bbar = cp.bbar;
+    fp.mass_damping = dem_prm.mass_damping; // the same alpha as the DEM's
     // the DEM's pair damping (a fraction of critical at the lattice scale) as
     // stiffness-proportional FE damping of the same fraction at the band's cell
     // scale: beta = zeta h / c_p with h = d sqrt(3) (w_max ~ 2 c_p / h)

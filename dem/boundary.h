@@ -27,6 +27,7 @@ namespace dem
     double vx = 0.0, vy = 0.0;        // m/s (kinematic)
     double fx = 0.0, fy = 0.0;        // N per element (force)
     double fy_total = 0.0;            // N (platen)
+    bool hold_x = false;              // force: v_x held at 0 (the rest free)
     double ramp_time = 0.0;           // s
     double ramp_start = 0.0;          // s, the ramp begins here (0 before)
     /// If set, replaces the ramp: the load / velocity factor as a function of time

@@ -76,6 +76,21 @@ namespace dem
            (4.0 * mc_.G);
   }
 
+  void System::pair_force(std::size_t k, double &fx, double &fy) const
+  {
+    double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+    const std::uint8_t stage = p.stage[k];
+    if (stage == stage_of(PairStage::welding) || stage == stage_of(PairStage::breaking))
+      effective_sides(p.k_link[k], p.tau_f[k], sa, sb, ta, tb);
+    const std::size_t a = static_cast<std::size_t>(p.i[k]), b = static_cast<std::size_t>(p.j[k]);
+    double area = p.area0[k] * p.weight[k];
+    if (prm.face_area == FaceArea::current && jr_.size() == e.size())
+      area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
+    const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
+    fx = sig * p.nx[k] - tau * p.ny[k];
+    fy = sig * p.ny[k] + tau * p.nx[k];
+  }
+
   // Contact search rebuild: new unlinked pairs for elements that came within the
   // cut-off, unlinked pairs beyond it dropped (they are not touching: their side
   // values are zero). Pairs keep their order; new ones are appended.

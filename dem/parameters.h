@@ -80,6 +80,10 @@ namespace dem
     double time_step = 0.0;
     /// Pair damping as a fraction of critical (0: undamped).
     double damping_ratio = 0.0;
+    /// Mass-proportional damping alpha in 1/s: force -alpha m v (and torque
+    /// -alpha I omega) on every element. It drags rigid motion too: for
+    /// quasi-static studies (the pressed contact), not for sliding. 0: off.
+    double mass_damping = 0.0;
     /// Plane-stress sigma_zz loop: passes and tolerance (relative to sigma_y).
     unsigned int plane_stress_passes = 8;
     double plane_stress_tolerance =

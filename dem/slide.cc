@@ -85,26 +85,39 @@ namespace dem
 
   std::vector<double> SlideRun::contact_forces(std::size_t bins) const
   {
+    // the downward force the upper body's material exerts on the lower body's
+    // through their contacts (all pairs between the two materials that are not
+    // plainly linked), by the contact point's X
     std::vector<double> f(bins, 0.0);
     const double L = scene.length;
+    const auto lower = static_cast<std::uint8_t>(Origin::lower);
     for (std::size_t k = 0; k < sys.p.size(); ++k)
     {
       const std::size_t a = static_cast<std::size_t>(sys.p.i[k]),
                         b = static_cast<std::size_t>(sys.p.j[k]);
-      if (sys.p.stage[k] != static_cast<std::uint8_t>(PairStage::unlinked) ||
+      if (sys.p.stage[k] == static_cast<std::uint8_t>(PairStage::linked) ||
           sys.e.origin[a] == sys.e.origin[b])
         continue;
-      const double fn = -0.5 * (sys.p.s_ij[k] + sys.p.s_ji[k]) * sys.p.area0[k] * sys.p.weight[k];
-      if (!(fn > 0))
-        continue;
+      double fx, fy; // on a, from b
+      sys.pair_force(k, fx, fy);
+      const double down_on_lower = sys.e.origin[a] == lower ? -fy : fy;
       double dx = sys.e.x[b] - sys.e.x[a], dy = sys.e.y[b] - sys.e.y[a];
       sys.box.nearest_image(dx, dy);
-      double x = sys.e.x[a] + 0.5 * dx;
+      double x = sys.e.x[a] + sys.p.q_ij[k] / std::hypot(dx, dy) * dx;
       x -= L * std::floor(x / L);
-      const auto bin = std::min(bins - 1, static_cast<std::size_t>(x / L * static_cast<double>(bins)));
-      f[bin] += fn;
+      const auto bin =
+          std::min(bins - 1, static_cast<std::size_t>(x / L * static_cast<double>(bins)));
+      f[bin] += down_on_lower;
     }
     return f;
+  }
+
+  std::vector<double> SlideRun::mean_contact_forces() const
+  {
+    std::vector<double> m = cf_sum_;
+    for (double &x : m)
+      x /= static_cast<double>(std::max<std::size_t>(1, cf_samples_));
+    return m;
   }
 
   DamageReach SlideRun::reach_depth(bool lower) const
@@ -169,6 +182,17 @@ namespace dem
     for (std::size_t k = 0; k < sys.e.n_local; ++k)
       r.max_speed = std::max(r.max_speed, std::hypot(sys.e.vx[k], sys.e.vy[k]));
     update_reach();
+    if (press_only() && sys.time >= 0.9 * t_end_ - 0.5 * sys.dt())
+    {
+      // the pressed state: mean over the last tenth of the run (the upper body
+      // still rocks on its contacts with a period of tens of ns)
+      const std::vector<double> cf = contact_forces(std::max<std::size_t>(1, scene.nx / 2));
+      cf_sum_.resize(cf.size(), 0.0);
+      for (std::size_t b = 0; b < cf.size(); ++b)
+        cf_sum_[b] += cf[b];
+      ++cf_samples_;
+      approach_sum_ += r.approach;
+    }
     r.energy = sys.energy_report();
     if (coupling)
       coupling->add_energies(r.energy);

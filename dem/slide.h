@@ -101,15 +101,26 @@ namespace dem
     DamageReach reach_depth(bool lower) const;
     /// The body and fragment analysis of the current state.
     BodyAnalysis analysis() const;
-    /// Normal force (N, compression > 0) of the contacts between material of the
-    /// two bodies, summed over `bins` equal bins along X.
+    /// Downward force (N) the upper body's material exerts on the lower body's
+    /// through their contacts (pairs between the two that are not plainly
+    /// linked), summed over `bins` equal bins along X of the contact point.
     std::vector<double> contact_forces(std::size_t bins) const;
     bool press_only() const { return run_prm.press_hold > 0; }
+    /// Press only: contact_forces() in bins of 2 d and the approach, averaged over
+    /// the output rows of the last tenth of the run.
+    std::vector<double> mean_contact_forces() const;
+    double mean_approach() const
+    {
+      return cf_samples_ ? approach_sum_ / static_cast<double>(cf_samples_) : 0.0;
+    }
 
   private:
     void update_reach();
     double distance_ = 0.0, t_end_ = 0.0, dt_out_ = 0.0, next_out_ = 0.0;
     double platen_y0_ = 0.0;
+    std::vector<double> cf_sum_;
+    std::size_t cf_samples_ = 0;
+    double approach_sum_ = 0.0;
     BodyAnalysis last_;
   };
 } // namespace dem

@@ -140,9 +140,17 @@ namespace dem
       else
       {
         ++sc.upper_elements;
-        if (row_of[k] >= sc.ny - sp.platen_rows)
+        if (row_of[k] >= sc.ny - (sp.top_pressure ? 1 : sp.platen_rows))
           top.members.push_back(k);
       }
+    }
+    if (sp.top_pressure)
+    {
+      // the pressure as equal forces on the top row's elements (d apart), v_x held
+      // (as the coupled model's FE top), the rest free
+      top.kind = GroupKind::force;
+      top.hold_x = true;
+      top.fy = -sp.pressure * sc.area / static_cast<double>(top.members.size());
     }
     sc.base = s.add_group(base);
     sc.platen = s.add_group(top);

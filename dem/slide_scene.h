@@ -24,6 +24,10 @@ namespace dem
     std::uint64_t seed = 1;     ///< surfaces: lower uses seed, upper seed + 1
     double gap = 0.5;           ///< closest initial distance of the surfaces, in d
     unsigned int platen_rows = 2, base_rows = 2;
+    /// The top: false = a rigid platen (platen_rows, held in X, rigid in Y under
+    /// the normal force); true = the pressure as equal forces on the top row (the
+    /// coupled model's FE top carries a pressure)
+    bool top_pressure = false;
     double pressure = 36e6;     ///< normal pressure on the top, Pa
     double pressure_ramp = 20e-9; ///< s
     double speed = 5.0;         ///< base speed along X, m/s

@@ -927,6 +927,19 @@ namespace dem
           e.fx[k] += r * g.fx, e.fy[k] += r * g.fy;
       }
     }
+    if (prm.mass_damping > 0.0)
+    {
+      // after the reactions (they stay the lattice's forces); v is the drift's
+      // velocity v_{n+1/2}, the work booked as alpha m v^2 dt
+      const double a = prm.mass_damping;
+      for (std::size_t k = 0; k < e.n_local; ++k)
+      {
+        const double m = e.mass[k], in = e.inertia[k];
+        e.fx[k] -= a * m * e.vx[k], e.fy[k] -= a * m * e.vy[k], e.torque[k] -= a * in * e.omega[k];
+        energy.damping +=
+            a * (m * (e.vx[k] * e.vx[k] + e.vy[k] * e.vy[k]) + in * e.omega[k] * e.omega[k]) * dt_;
+      }
+    }
   }
 
   // ---------------------------------------------------------------- integrator
@@ -952,7 +965,12 @@ namespace dem
     for (auto &g : groups)
     {
       if (g.kind == GroupKind::force)
+      {
+        if (g.hold_x)
+          for (std::size_t k : g.members)
+            e.vx[k] = 0.0;
         continue;
+      }
       const double r = g.ramp(t);
       if (g.kind == GroupKind::kinematic && !g.member_vx.empty())
       {

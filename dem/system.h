@@ -113,6 +113,10 @@ namespace dem
     std::vector<BoundaryGroup> groups;
     EnergyCounters energy;
     BondCounters bonds;
+    /// The force (N, thickness d; damping left out) element j of pair k exerted on
+    /// element i in the last force computation: the pair law's normal and shear
+    /// parts on the face (partial pairs with their effective sides).
+    void pair_force(std::size_t k, double &fx, double &fy) const;
     bool record_events = false;
     std::vector<BondEvent> events;
     double time = 0.0;

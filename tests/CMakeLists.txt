@@ -145,7 +145,7 @@ add_test(NAME specimen_test_deterministic
 add_executable(fem_tests fem/fem_main.cc fem/test_patch.cc fem/test_tension_fe.cc
   fem/test_waves.cc fem/test_energy_fe.cc fem/test_preload.cc fem/test_locking.cc
   coupling/test_fe_points.cc coupling/test_handshake.cc
-  coupling/test_handshake_waves.cc)
+  coupling/test_handshake_waves.cc coupling/test_coupled_slide.cc)
 target_link_libraries(fem_tests coupling fem dem GTest::gtest)
 target_include_directories(fem_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit ${CMAKE_SOURCE_DIR}/tests/fem ${CMAKE_SOURCE_DIR}/tests/coupling)
 deal_ii_setup_target(fem_tests)

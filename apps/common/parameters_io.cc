@@ -151,6 +151,11 @@ namespace app
     prm.declare_entry("Damping ratio", num(d.damping_ratio), Patterns::Double(0, 1),
                       "Pair damping as a fraction of critical damping, dimensionless "
                       "(0 = undamped).");
+    prm.declare_entry("Mass damping", num(d.mass_damping), Patterns::Double(0),
+                      "Mass-proportional damping alpha in 1/s (force -alpha m v on every "
+                      "element; the coupled model's FE blocks get the same): it drags rigid "
+                      "motion, so for quasi-static runs (Run/Press hold time) only (>= 0; 0 = "
+                      "off).");
     prm.declare_entry("Plane stress passes", num(d.plane_stress_passes), Patterns::Integer(1, 50),
                       "Maximum number of passes of the plane-stress sigma_zz = 0 loop per "
                       "step (count).");
@@ -174,6 +179,7 @@ namespace app
       fail("DEM/Time step factor = " + prm.get("Time step factor") +
            " is invalid: it must be > 0 when DEM/Time step = 0");
     p.damping_ratio = prm.get_double("Damping ratio");
+    p.mass_damping = prm.get_double("Mass damping");
     p.plane_stress_passes = get_unsigned(prm, "Plane stress passes");
     p.plane_stress_tolerance = prm.get_double("Plane stress tolerance");
     return p;

@@ -88,6 +88,11 @@ namespace app
                         "36e6 = 10 % sigma_y).");
       prm.declare_entry("Pressure ramp", num(s.pressure_ramp), Patterns::Double(0),
                         "Duration of the smooth pressure ramp in s (>= 0).");
+      prm.declare_entry("Top boundary", "platen", Patterns::Selection("platen|pressure"),
+                        "Model = pure DEM: platen = the top rows (Scene/Platen rows) are a rigid "
+                        "platen, held in X, rigid in Y under the normal force; pressure = equal "
+                        "forces on the top row, v_x held, the rest free (as the coupled model's "
+                        "FE top, which carries a pressure with v_x held).");
       prm.declare_entry("Sliding speed", num(s.speed), Patterns::Double(),
                         "Speed of the base along X in m/s (> 0; paper: 5).");
       prm.declare_entry("Speed ramp", num(s.speed_ramp), Patterns::Double(0),
@@ -156,6 +161,7 @@ namespace app
       Subsection sub(prm, "Loading");
       s.pressure = positive(prm, "Loading", "Pressure", "Pa");
       s.pressure_ramp = prm.get_double("Pressure ramp");
+      s.top_pressure = prm.get("Top boundary") == "pressure";
       s.speed = positive(prm, "Loading", "Sliding speed", "m/s");
       s.speed_ramp = prm.get_double("Speed ramp");
     }
