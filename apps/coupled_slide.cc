@@ -198,6 +198,7 @@ int main(int argc, char **argv)
     const auto t0 = std::chrono::steady_clock::now();
     double last_print = -10.0;
     std::size_t out_index = 0;
+    std::string step_failure;
     std::size_t steps_at_print = 0;
     double wall_at_print = 0.0;
     while (true)
@@ -233,16 +234,39 @@ int main(int argc, char **argv)
         std::fflush(stdout);
         last_print = wall, steps_at_print = run.sys.step_count, wall_at_print = wall;
       }
-      if (!std::isfinite(run.rows.back().energy.kinetic))
-        throw std::runtime_error("coupled_slide: the run became unstable (non-finite energy) at "
-                                 "step " +
-                                 std::to_string(run.sys.step_count) +
-                                 "; the files written so far are kept");
+      // the instability detector (every output): keep what was good, say why
+      const std::string bad = run.instability(step_failure);
+      if (!bad.empty())
+      {
+        dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
+        dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+        dem::JsonObject j;
+        j.text("model", sp.model)
+            .flag("stable", false)
+            .text("instability", bad)
+            .num("sliding_distance_m", run.distance())
+            .num("steps", static_cast<double>(run.sys.step_count))
+            .num("time_step_s", dt)
+            .num("stability_bound_s", run.sys.critical_time_step());
+        dem::write_file_atomic(out.directory + "/summary.json", j.str());
+        throw std::runtime_error("coupled_slide: " + bad + ". The output up to the last row (" +
+                                 out.directory +
+                                 "/timeseries.csv, summary.json with \"stable\": false) is kept");
+      }
       if (last)
         break;
       {
         dealii::TimerOutput::Scope t(timer, coupled ? "steps (DEM + FE + coupling)" : "DEM steps");
-        run.step_to_next_output();
+        // a step that throws (an FE return that cannot converge under a growing
+        // strain increment) is an instability too: the detector reports it
+        try
+        {
+          run.step_to_next_output();
+        }
+        catch (const std::exception &ex)
+        {
+          step_failure = ex.what();
+        }
       }
       ++out_index;
     }
@@ -275,6 +299,7 @@ int main(int argc, char **argv)
         lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
     dem::JsonObject j;
     j.text("model", sp.model)
+        .flag("stable", true)
         .text("plane_state", pe ? "plane strain" : "plane stress")
         .num("length_m", sc.length)
         .num("height_m", sp.scene.height)

@@ -190,6 +190,27 @@ namespace coupling
     return lower.fe->displacement().local_element(base_entry_);
   }
 
+  std::string CoupledSlide::near_overlap(std::size_t k) const
+  {
+    const double y = run_->sys.e.y[k], row = run_->sys.prm.element_size * std::sqrt(3.0) / 2.0;
+    for (const Body *b : {&lower, &upper})
+    {
+      const double lo = std::min(b->y_fe, b->y_dem) - 3 * row,
+                   hi = std::max(b->y_fe, b->y_dem) + 2 * row;
+      if (y >= lo && y <= hi)
+      {
+        std::ostringstream os;
+        os.precision(3);
+        os << "y = " << y * 1e6 << " um, in the " << (b == &lower ? "lower" : "upper")
+           << " body's band [" << std::min(b->y_fe, b->y_dem) * 1e6 << ", "
+           << std::max(b->y_fe, b->y_dem) * 1e6 << "] um or its pads; Coupling/Fine damping = "
+           << cp_.fine_damping << " 1/s";
+        return os.str();
+      }
+    }
+    return "";
+  }
+
   double CoupledSlide::top_approach() const
   {
     return -upper.fe->displacement().local_element(top_entry_);

@@ -50,6 +50,7 @@ namespace coupling
     double base_displacement() const override;
     void platen_forces(double &fn, double &ft) const override;
     double top_approach() const override;
+    std::string near_overlap(std::size_t k) const override;
     void add_energies(dem::EnergyReport &r) const override;
 
     struct Body

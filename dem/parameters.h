@@ -80,6 +80,9 @@ namespace dem
     double time_step = 0.0;
     /// Pair damping as a fraction of critical (0: undamped).
     double damping_ratio = 0.0;
+    /// Studies only: a time step above the stability bound is taken (with a
+    /// warning) instead of refused; the run's instability detector stops it.
+    bool allow_unstable_time_step = false;
     /// Mass-proportional damping alpha in 1/s: force -alpha m v (and torque
     /// -alpha I omega) on every element. It drags rigid motion too: for
     /// quasi-static studies (the pressed contact), not for sliding. 0: off.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace dem
@@ -118,6 +119,56 @@ namespace dem
     for (double &x : m)
       x /= static_cast<double>(std::max<std::size_t>(1, cf_samples_));
     return m;
+  }
+
+  std::string SlideRun::instability(const std::string &failure) const
+  {
+    if (rows.empty())
+      return "";
+    const SlideRow &r = rows.back();
+    std::size_t fast = 0;
+    double vmax = -1;
+    bool finite = std::isfinite(r.energy.kinetic) && std::isfinite(r.energy.elastic);
+    for (std::size_t k = 0; k < sys.e.n_local; ++k)
+    {
+      const double v = std::hypot(sys.e.vx[k], sys.e.vy[k]);
+      if (!std::isfinite(v) || !std::isfinite(sys.e.x[k]) || !std::isfinite(sys.e.y[k]))
+        finite = false, fast = k, vmax = HUGE_VAL;
+      else if (v > vmax && finite)
+        vmax = v, fast = k;
+    }
+    const double vlim = instability_speed > 0 ? instability_speed : 50.0 * scene_prm.speed;
+    const double w_ref = 0.01 * scene_prm.pressure * scene.area * sys.prm.element_size;
+    const bool energy_from_nothing =
+        std::abs(r.energy.external) > w_ref && r.energy.kinetic > std::abs(r.energy.external);
+    if (finite && vmax <= vlim && !energy_from_nothing && failure.empty())
+      return "";
+    std::ostringstream os;
+    os.precision(3);
+    os << "the run became unstable at step " << sys.step_count << " (t = " << sys.time
+       << " s, slide " << distance_ * 1e6 << " um): ";
+    if (!failure.empty())
+      os << "a step failed (" << failure << ")";
+    else if (!finite)
+      os << "a non-finite energy, speed or position";
+    else if (vmax > vlim)
+      os << "an element moves at " << vmax << " m/s (limit " << vlim << " m/s)";
+    else
+      os << "the kinetic energy " << r.energy.kinetic << " J exceeds all the work done, "
+         << r.energy.external << " J";
+    os << ". Fastest element at (" << sys.e.x[fast] * 1e6 << ", " << sys.e.y[fast] * 1e6
+       << ") um. Likely cause: ";
+    const std::string band = coupling ? coupling->near_overlap(fast) : std::string();
+    if (sys.dt() > sys.critical_time_step())
+      os << "the time step: dt = " << sys.dt() << " s is above the stability bound "
+         << sys.critical_time_step() << " s (DEM/Allow unstable time step is on)";
+    else if (!band.empty())
+      os << "the overlap (" << band
+         << "): raise Coupling/Fine damping or Coupling/Overlap cells";
+    else
+      os << "the time step or the damping: lower DEM/Time step factor or raise DEM/Damping "
+            "ratio";
+    return os.str();
   }
 
   DamageReach SlideRun::reach_depth(bool lower) const

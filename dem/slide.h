@@ -55,6 +55,9 @@ namespace dem
     virtual double top_approach() const = 0;
     /// Adds the other model's energies (J, thickness d) to the DEM's.
     virtual void add_energies(EnergyReport &r) const = 0;
+    /// If DEM element k lies in or next to an overlap band: where (for the
+    /// instability detector's message); else empty.
+    virtual std::string near_overlap(std::size_t k) const = 0;
   };
 
   /// How far damage reached into one body so far (issue 6's thin-layer check,
@@ -106,6 +109,15 @@ namespace dem
     /// linked), summed over `bins` equal bins along X of the contact point.
     std::vector<double> contact_forces(std::size_t bins) const;
     bool press_only() const { return run_prm.press_hold > 0; }
+    /// The instability detector (after observe()): empty while the run looks
+    /// stable; otherwise what grew and the likely cause (time step, overlap,
+    /// damping). Unstable: a non-finite energy or speed, an element faster than
+    /// instability_speed, or more kinetic energy than all the work done on the
+    /// system (once that work exceeds 1 % of the pressure's work over one d).
+    /// failure: what a step that threw said (an instability too).
+    std::string instability(const std::string &failure = "") const;
+    /// m/s; 0: 50 x the sliding speed (sliding runs reach 2-4 x it)
+    double instability_speed = 0.0;
     /// Press only: contact_forces() in bins of 2 d and the approach, averaged over
     /// the output rows of the last tenth of the run.
     std::vector<double> mean_contact_forces() const;

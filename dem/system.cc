@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -150,7 +151,9 @@ namespace dem
            << " s (" << bound * mc_.c_p / prm.element_size
            << " d/c_p: rotational mode, 2 sqrt(I/(6 d G S0))"
            << (prm.damping_ratio > 0 ? ", lowered by pair damping" : "") << ")";
-        fail(os.str());
+        if (!prm.allow_unstable_time_step)
+          fail(os.str());
+        std::fprintf(stderr, "warning (DEM/Allow unstable time step): %s\n", os.str().c_str());
       }
       dt_ = prm.time_step;
     }
@@ -165,7 +168,9 @@ namespace dem
         os << "DEM/Time step factor = " << prm.time_step_factor << " gives dt = " << dt_
            << " s above the stability bound " << bound << " s ("
            << bound * mc_.c_p / prm.element_size << " d/c_p)";
-        fail(os.str());
+        if (!prm.allow_unstable_time_step)
+          fail(os.str());
+        std::fprintf(stderr, "warning (DEM/Allow unstable time step): %s\n", os.str().c_str());
       }
     }
 

@@ -118,8 +118,29 @@ add_test(NAME coupled_slide_thin_layer_warning
 add_test(NAME coupled_slide_default_scene_no_warning
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default
     "-DARGS=--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0,4e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
-    "-DEXPECT_JSON=\"dem_layer_too_thin\": false"
+    "-DEXPECT_JSON=\"dem_layer_too_thin\": false;\"stable\": true"
     -P ${SCENE}/run_app_check.cmake)
+# the instability detector (issues 6, 7): a time step of 2x the bound (0.628 d/c_p)
+# stops the run naming the time step; the coupled quick scene without the
+# fine-fluctuation damping stops naming the overlap (its FE-end row's mode)
+add_test(NAME coupled_slide_unstable_time_step
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_dt
+    "-DARGS=--set;Model/Model=pure DEM;--set;DEM/Time step factor=1.26;--set;DEM/Allow unstable time step=true;--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_dt;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    -DEXPECT_FAIL=ON -DKEEPS_OUTPUT=ON "-DEXPECT_MSG=became unstable.*Likely cause: the time step"
+    "-DEXPECT_JSON=\"stable\": false"
+    -P ${SCENE}/run_app_check.cmake)
+add_test(NAME coupled_slide_unstable_without_fine_damping
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_fd
+    "-DARGS=--set;Coupling/Fine damping=0;--set;Run/Sliding distance=14e-6;--set;Output/Snapshots=0;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_fd;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    -DEXPECT_FAIL=ON -DKEEPS_OUTPUT=ON "-DEXPECT_MSG=became unstable.*Likely cause: the overlap"
+    "-DEXPECT_JSON=\"stable\": false"
+    -P ${SCENE}/run_app_check.cmake)
+fdc_bad_slide(dt_above_bound "DEM/Time step factor" "--set;DEM/Time step factor=1.26")
+
+# Issue 7: the study runner runs a two-variant study, resumes, skips
+add_test(NAME study_runner_runs_and_resumes
+  COMMAND bash ${SCENE}/study_resume.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out_study)
+set_tests_properties(study_runner_runs_and_resumes PROPERTIES DEPENDS coupled_slide_coupled_small_run)
 add_test(NAME bad_slide_unwritable_output
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=/dev/null/fdc
     "-DARGS=--set;Output/Directory=/dev/null/fdc;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"

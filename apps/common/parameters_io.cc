@@ -151,6 +151,10 @@ namespace app
     prm.declare_entry("Damping ratio", num(d.damping_ratio), Patterns::Double(0, 1),
                       "Pair damping as a fraction of critical damping, dimensionless "
                       "(0 = undamped).");
+    prm.declare_entry("Allow unstable time step", "false", Patterns::Bool(),
+                      "Studies of stability only: a time step above the stability bound is "
+                      "taken with a warning instead of refused; the run's instability "
+                      "detector stops it when the energy grows.");
     prm.declare_entry("Mass damping", num(d.mass_damping), Patterns::Double(0),
                       "Mass-proportional damping alpha in 1/s (force -alpha m v on every "
                       "element; the coupled model's FE blocks get the same): it drags rigid "
@@ -180,6 +184,7 @@ namespace app
            " is invalid: it must be > 0 when DEM/Time step = 0");
     p.damping_ratio = prm.get_double("Damping ratio");
     p.mass_damping = prm.get_double("Mass damping");
+    p.allow_unstable_time_step = prm.get_bool("Allow unstable time step");
     p.plane_stress_passes = get_unsigned(prm, "Plane stress passes");
     p.plane_stress_tolerance = prm.get_double("Plane stress tolerance");
     return p;

@@ -1,0 +1,311 @@
+#!/usr/bin/env python3
+"""study: run a parameter study of one app and collect its results (issue 7).
+
+usage: study.py [--build DIR] [--output DIR] [--dry-run] STUDY.prm
+
+A study file is in deal.II ParameterHandler syntax:
+
+    subsection Study
+      set App              = coupled_slide          # coupled_slide | specimen_test | wave_test
+      set Base             = ../slide_quick.prm     # the base scene (relative to this file)
+      set Output directory = output/studies/NAME    # relative to the current directory
+      set Combine          = cross                  # cross (every combination) | zip
+      set Fixed            = Run/Sliding distance=4e-6; Output/Picture=false
+    end
+    subsection Sweep 1
+      set Entry  = Coupling/DEM layer thickness
+      set Values = 8e-6, 16e-6
+    end
+    subsection Sweep 2                               # more sweeps: Sweep 2, 3, ...
+      ...
+    end
+    subsection Chart
+      set X = dem_layer_thickness_m                  # a summary.json key or a sweep entry
+      set Y = wall_s, mean_cof_last_third            # one panel per key
+      set Type = lines                               # lines | map (stable / unstable over X, Y)
+    end
+
+Every variant runs as `APP --set Output/Directory=OUT/vNNN --set Entry=value ... BASE`
+and keeps its directory. A variant whose directory holds a summary.json written for the
+same settings (variant.json) is skipped, so an interrupted study resumes. A run that
+fails with a summary.json (the instability detector: "stable": false) counts as a
+result; one that fails without is reported and left to rerun. Writes OUT/study.csv (one
+row per variant: the sweep values, the status and every scalar of summary.json) and
+OUT/study.png, each first under a temporary name.
+"""
+import argparse
+import csv
+import itertools
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+
+def parse_prm(path):
+    """{subsection path: {entry: value}} of a ParameterHandler file (nested subsections
+    joined with '/'); comments (#) stripped."""
+    sections, stack = {}, []
+    with open(path) as f:
+        for n, raw in enumerate(f, 1):
+            line = raw.split("#", 1)[0].strip()
+            if not line:
+                continue
+            m = re.match(r"subsection\s+(.+)$", line)
+            if m:
+                stack.append(m.group(1).strip())
+                continue
+            if line == "end":
+                if not stack:
+                    sys.exit(f"{path}:{n}: 'end' without a subsection")
+                stack.pop()
+                continue
+            m = re.match(r"set\s+([^=]+?)\s*=\s*(.*)$", line)
+            if not m:
+                sys.exit(f"{path}:{n}: cannot read '{line}' (expected 'set Name = value')")
+            sections.setdefault("/".join(stack), {})[m.group(1)] = m.group(2).strip()
+    if stack:
+        sys.exit(f"{path}: subsection {'/'.join(stack)} is not closed")
+    return sections
+
+
+def need(sec, name, key, path):
+    if key not in sec:
+        sys.exit(f"{path}: {name}/{key} is missing")
+    return sec[key]
+
+
+def read_study(path):
+    s = parse_prm(path)
+    if "Study" not in s:
+        sys.exit(f"{path}: no 'subsection Study'")
+    st = s["Study"]
+    app = need(st, "Study", "App", path)
+    if app not in ("coupled_slide", "specimen_test", "wave_test"):
+        sys.exit(f"{path}: Study/App = {app} is not one of coupled_slide, specimen_test, wave_test")
+    here = os.path.dirname(os.path.abspath(path))
+    base = os.path.normpath(os.path.join(here, need(st, "Study", "Base", path)))
+    if not os.path.isfile(base):
+        sys.exit(f"{path}: Study/Base = {st['Base']}: no such file ({base})")
+    combine = st.get("Combine", "cross")
+    if combine not in ("cross", "zip"):
+        sys.exit(f"{path}: Study/Combine = {combine} must be cross or zip")
+    fixed = [f.strip() for f in st.get("Fixed", "").split(";") if f.strip()]
+    for f in fixed:
+        if "=" not in f or "/" not in f.split("=", 1)[0]:
+            sys.exit(f"{path}: Study/Fixed entry '{f}' must read Subsection/Name=value")
+    sweeps = []
+    k = 1
+    while f"Sweep {k}" in s:
+        sw = s[f"Sweep {k}"]
+        entry = need(sw, f"Sweep {k}", "Entry", path)
+        values = [v.strip() for v in need(sw, f"Sweep {k}", "Values", path).split(",") if v.strip()]
+        if "/" not in entry or not values:
+            sys.exit(f"{path}: Sweep {k} needs Entry = Subsection/Name and at least one value")
+        sweeps.append((entry, values))
+        k += 1
+    if not sweeps:
+        sys.exit(f"{path}: no 'subsection Sweep 1'")
+    if combine == "zip" and len({len(v) for _, v in sweeps}) != 1:
+        sys.exit(f"{path}: Study/Combine = zip needs sweeps of equal length")
+    chart = s.get("Chart", {})
+    return {
+        "app": app,
+        "base": base,
+        "out": st.get("Output directory", os.path.join("output", "studies",
+                                                       os.path.splitext(os.path.basename(path))[0])),
+        "combine": combine,
+        "fixed": fixed,
+        "sweeps": sweeps,
+        "x": chart.get("X", sweeps[0][0]),
+        "y": [y.strip() for y in chart.get("Y", "wall_s").split(",") if y.strip()],
+        "type": chart.get("Type", "lines"),
+    }
+
+
+def variants(study):
+    names = [e for e, _ in study["sweeps"]]
+    lists = [v for _, v in study["sweeps"]]
+    combos = itertools.product(*lists) if study["combine"] == "cross" else zip(*lists)
+    return [dict(zip(names, c)) for c in combos]
+
+
+def write_atomic(path, text):
+    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".part")
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def number(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def stability_map(study, rows, plt):
+    """Chart/Type = map: X against the first Y (both sweep entries or keys), a panel per
+    value of the other sweeps; green o stable, red x unstable."""
+    xkey, ykey = study["x"], study["y"][0]
+    others = [e for e, _ in study["sweeps"] if e not in (xkey, ykey)]
+    groups = {}
+    for r in rows:
+        groups.setdefault(tuple(r.get(o, "") for o in others), []).append(r)
+    fig, axes = plt.subplots(1, len(groups), figsize=(4.5 * len(groups), 3.8), squeeze=False)
+    for ax, (g, rs) in zip(axes[0], sorted(groups.items())):
+        for r in rs:
+            xv, yv = number(r.get(xkey)), number(r.get(ykey))
+            if xv is None or yv is None:
+                continue
+            ok = r["status"] == "stable"
+            ax.plot([xv], [yv], "o" if ok else "x", color="tab:green" if ok else "tab:red", ms=9)
+        ax.set_xlabel(xkey)
+        ax.set_ylabel(ykey)
+        ax.grid(alpha=0.3)
+        ax.set_title(", ".join(f"{o.split('/')[-1]} = {v}" for o, v in zip(others, g)), fontsize=9)
+    fig.suptitle(f"{study['app']} stability map: green o stable, red x unstable "
+                 "(the run's instability detector)", fontsize=10)
+    return fig
+
+
+def chart(study, rows, path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("  (no chart: matplotlib is missing; scripts/setup.sh installs python3-matplotlib)")
+        return False
+    ys = study["y"]
+    if study["type"] == "map":
+        fig = stability_map(study, rows, plt)
+        fig.tight_layout()
+        tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".part")
+        fig.savefig(tmp, dpi=80, format="png")
+        os.replace(tmp, path)
+        return True
+    fig, axes = plt.subplots(1, len(ys), figsize=(5 * len(ys), 3.8), squeeze=False)
+    xkey = study["x"]
+    others = [e for e, _ in study["sweeps"] if e != xkey]
+    groups = {}
+    for r in rows:
+        groups.setdefault(tuple(r.get(o, "") for o in others), []).append(r)
+    for ax, ykey in zip(axes[0], ys):
+        for g, rs in groups.items():
+            pts = sorted((number(r.get(xkey)), number(r.get(ykey)), r["status"]) for r in rs
+                         if number(r.get(xkey)) is not None and number(r.get(ykey)) is not None)
+            if not pts:
+                continue
+            label = ", ".join(f"{o.split('/')[-1]} = {v}" for o, v in zip(others, g)) or None
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
+            for xv, yv, stt in pts:
+                if stt != "stable":
+                    ax.plot([xv], [yv], "rx", ms=10)
+        ax.set_xlabel(xkey)
+        ax.set_ylabel(ykey)
+        ax.grid(alpha=0.3)
+        if len(groups) > 1:
+            ax.legend(fontsize=7)
+    fig.suptitle(f"{study['app']} study: {os.path.basename(study['out'])} (x: not stable)")
+    fig.tight_layout()
+    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".part")
+    fig.savefig(tmp, dpi=80, format="png")
+    os.replace(tmp, path)
+    return True
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("study")
+    ap.add_argument("--build", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                    "..", "build"))
+    ap.add_argument("--dry-run", action="store_true", help="list the variants, run nothing")
+    ap.add_argument("--output", help="output directory (instead of Study/Output directory)")
+    a = ap.parse_args()
+    study = read_study(a.study)
+    if a.output:
+        study["out"] = a.output
+    app = os.path.join(a.build, "apps", study["app"])
+    if not a.dry_run and not os.access(app, os.X_OK):
+        sys.exit(f"study: {app} is not built (bash scripts/run_tests.sh builds it)")
+    out = study["out"]
+    os.makedirs(out, exist_ok=True)
+    vs = variants(study)
+    print(f"study {a.study}: {study['app']} on {study['base']}, {len(vs)} variants "
+          f"({study['combine']}), output {out}")
+    rows, ran, skipped, failed = [], 0, 0, 0
+    t0 = time.time()
+    for n, v in enumerate(vs):
+        d = os.path.join(out, f"v{n:03d}")
+        settings = {"app": study["app"], "base": study["base"], "fixed": study["fixed"], "sweep": v}
+        summary = os.path.join(d, "summary.json")
+        done = False
+        if os.path.isfile(summary) and os.path.isfile(os.path.join(d, "variant.json")):
+            with open(os.path.join(d, "variant.json")) as f:
+                done = json.load(f) == settings
+        desc = ", ".join(f"{k.split('/')[-1]} = {x}" for k, x in v.items())
+        if done:
+            skipped += 1
+            print(f"  [{n + 1}/{len(vs)}] {desc}: complete, skipped")
+        elif a.dry_run:
+            print(f"  [{n + 1}/{len(vs)}] {desc}: would run")
+            continue
+        else:
+            os.makedirs(d, exist_ok=True)
+            if os.path.exists(summary):
+                os.remove(summary)
+            cmd = [app, "--set", f"Output/Directory={d}"]
+            for f in study["fixed"]:
+                cmd += ["--set", f]
+            for k, x in v.items():
+                cmd += ["--set", f"{k}={x}"]
+            cmd.append(study["base"])
+            t = time.time()
+            with open(os.path.join(d, "run.log"), "w") as log:
+                rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+            ran += 1
+            if not os.path.isfile(summary):
+                failed += 1
+                print(f"  [{n + 1}/{len(vs)}] {desc}: FAILED (exit {rc}, no summary.json; see {d}/run.log)")
+                continue
+            write_atomic(os.path.join(d, "variant.json"), json.dumps(settings, indent=1))
+            print(f"  [{n + 1}/{len(vs)}] {desc}: exit {rc}, {time.time() - t:.1f} s")
+        with open(summary) as f:
+            s = json.load(f)
+        row = {"variant": f"v{n:03d}"}
+        row.update(v)
+        row["status"] = "stable" if s.get("stable", True) else "unstable"
+        for k, x in s.items():
+            if isinstance(x, (int, float, str, bool)):
+                row[k] = x
+        rows.append(row)
+    if a.dry_run:
+        return 0
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    if rows:
+        lines = []
+        w = csv.DictWriter(_Collect(lines), fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+        write_atomic(os.path.join(out, "study.csv"), "".join(lines))
+        drew = chart(study, rows, os.path.join(out, "study.png"))
+    print(f"study: {ran} run, {skipped} skipped, {failed} failed in {time.time() - t0:.1f} s; "
+          f"{os.path.join(out, 'study.csv')}" + (f", {os.path.join(out, 'study.png')}" if rows and drew else ""))
+    return 1 if failed else 0
+
+
+class _Collect:
+    def __init__(self, lines):
+        self.lines = lines
+
+    def write(self, s):
+        self.lines.append(s)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
