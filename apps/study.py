@@ -218,6 +218,14 @@ def chart(study, rows, path):
 
 
 def main():
+    # the charts need matplotlib: Debian's interpreter has it (scripts/setup.sh); a
+    # python3 earlier on PATH may not
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        deb = "/usr/bin/python3"
+        if os.path.realpath(sys.executable) != os.path.realpath(deb) and os.access(deb, os.X_OK):
+            os.execv(deb, [deb, os.path.abspath(__file__)] + sys.argv[1:])
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("study")
     ap.add_argument("--build", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
