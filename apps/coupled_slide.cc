@@ -377,6 +377,27 @@ int main(int argc, char **argv)
           .num(b + "_welding_depth_m", depth(r.welding))
           .num(b + "_fracture_depth_m", depth(r.fracture));
     }
+    // the smallest model this scene needs (issue 7): the deepest damage below the
+    // valleys plus Coupling/Safe distance, in whole DEM rows
+    {
+      double deepest = 0;
+      for (bool lo : {true, false})
+      {
+        const dem::DamageReach r = run.reach_depth(lo);
+        for (double v : {r.plastic, r.welding, r.fracture})
+          deepest = std::max(deepest, v);
+      }
+      const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
+      const double rec =
+          std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size) / row) * row;
+      j.num("deepest_damage_m", deepest).num("recommended_dem_layer_m", rec);
+      std::printf("  damage reached %.3g um below (above) the valleys: recommended Coupling/DEM "
+                  "layer thickness >= %.3g um%s\n",
+                  deepest * 1e6, rec * 1e6,
+                  cs ? (cs->layer_too_thin() ? " (this run's layer was too thin: a lower bound)"
+                                             : "")
+                     : " (from this pure-DEM run)");
+    }
     std::string thin;
     if (cs)
     {

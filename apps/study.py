@@ -23,7 +23,9 @@ A study file is in deal.II ParameterHandler syntax:
       set X = dem_layer_thickness_m                  # a summary.json key or a sweep entry
       set Y = wall_s, mean_cof_last_third            # one panel per key
       set Type = lines                               # lines | map (stable / unstable over X, Y)
-    end
+                                                     # | pareto (error of Y[0] against X)
+      set Reference = v000                           # pareto: the reference variant; adds
+    end                                              #   <Y>_rel_error columns
 
 Every variant runs as `APP --set Output/Directory=OUT/vNNN --set Entry=value ... BASE`
 and keeps its directory. A variant whose directory holds a summary.json written for the
@@ -122,6 +124,7 @@ def read_study(path):
         "x": chart.get("X", sweeps[0][0]),
         "y": [y.strip() for y in chart.get("Y", "wall_s").split(",") if y.strip()],
         "type": chart.get("Type", "lines"),
+        "reference": chart.get("Reference", ""),
     }
 
 
@@ -171,6 +174,62 @@ def stability_map(study, rows, plt):
     return fig
 
 
+def add_errors(study, rows):
+    """Chart/Reference = vNNN: for every Y key, its relative error against that
+    variant, as column <key>_rel_error."""
+    ref = next((r for r in rows if r["variant"] == study["reference"]), None)
+    if ref is None:
+        return
+    for ykey in study["y"]:
+        yr = number(ref.get(ykey))
+        for r in rows:
+            yv = number(r.get(ykey))
+            if yr not in (None, 0.0) and yv is not None:
+                r[f"{ykey}_rel_error"] = abs(yv / yr - 1)
+
+
+def pareto(study, rows, plt):
+    """Chart/Type = pareto: relative error of the first Y key against the reference
+    variant over X (wall time), the Pareto front marked, each point labelled."""
+    ykey = study["y"][0] + "_rel_error"
+    pts = [(number(r.get(study["x"])), number(r.get(ykey)), r) for r in rows
+           if number(r.get(study["x"])) is not None and number(r.get(ykey)) is not None
+           and r["variant"] != study["reference"]]
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    front, best = [], float("inf")
+    for xv, yv, r in sorted(pts, key=lambda p: (p[0], p[1])):
+        if yv < best:
+            front.append((xv, yv))
+            best = yv
+    ref = next((r for r in rows if r["variant"] == study["reference"]), None)
+    def label(r):
+        return f"{r['variant']}: " + ", ".join(str(r.get(e)) for e, _ in study["sweeps"])
+
+    for k, (xv, yv, r) in enumerate(sorted(pts, key=lambda p: p[0])):
+        ax.plot([xv], [max(yv, 1e-4)], "o", color="tab:blue")
+        ax.annotate(label(r), (xv, max(yv, 1e-4)), fontsize=7,
+                    xytext=(6, 6 if k % 2 == 0 else -12), textcoords="offset points")
+    bad = [label(r) for r in rows if r["status"] != "stable"]
+    if bad:
+        ax.text(0.99, 0.02, "not stable (no point):\n" + "\n".join(bad), transform=ax.transAxes,
+                fontsize=7, ha="right", va="bottom", color="tab:red")
+    ax.text(0.01, 0.98, "variant: " + ", ".join(e.split("/")[-1] for e, _ in study["sweeps"]),
+            transform=ax.transAxes, fontsize=7, va="top")
+    if front:
+        ax.plot([p[0] for p in front], [max(p[1], 1e-4) for p in front], "--", color="tab:orange",
+                label="Pareto front")
+    if ref is not None and number(ref.get(study["x"])) is not None:
+        ax.axvline(number(ref.get(study["x"])), color="k", lw=0.8, ls=":",
+                   label=f"reference {study['reference']} ({study['x']} = {number(ref.get(study['x'])):.3g})")
+    ax.set_xlabel(study["x"])
+    ax.set_ylabel(f"|{study['y'][0]} / reference - 1|")
+    ax.set_yscale("log")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"{study['app']} study: error against cost", fontsize=10)
+    return fig
+
+
 def chart(study, rows, path):
     try:
         import matplotlib
@@ -180,8 +239,8 @@ def chart(study, rows, path):
         print("  (no chart: matplotlib is missing; scripts/setup.sh installs python3-matplotlib)")
         return False
     ys = study["y"]
-    if study["type"] == "map":
-        fig = stability_map(study, rows, plt)
+    if study["type"] in ("map", "pareto"):
+        fig = stability_map(study, rows, plt) if study["type"] == "map" else pareto(study, rows, plt)
         fig.tight_layout()
         tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".part")
         fig.savefig(tmp, dpi=80, format="png")
@@ -292,6 +351,8 @@ def main():
         rows.append(row)
     if a.dry_run:
         return 0
+    if study["reference"]:
+        add_errors(study, rows)
     keys = []
     for r in rows:
         keys += [k for k in r if k not in keys]
