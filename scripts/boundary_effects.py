@@ -14,6 +14,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_files import save_png, write_csv  # noqa: E402
+
 out, docs = sys.argv[1], sys.argv[2]
 cases = [(m, p) for p in ("plane_stress", "plane_strain") for m in ("pure_dem", "coupled")]
 fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
@@ -61,14 +64,7 @@ for a in axes[1]:
 fig.suptitle("Quick sliding scene: coupled (DEM layers on FE blocks) vs pure DEM")
 fig.tight_layout()
 os.makedirs(docs, exist_ok=True)
-tmp = os.path.join(docs, ".boundary_effects.png.part")
-fig.savefig(tmp, dpi=80, format="png")
-os.replace(tmp, os.path.join(docs, "boundary_effects.png"))
-tmp = os.path.join(docs, ".boundary_effects.csv.part")
-with open(tmp, "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-    w.writeheader()
-    w.writerows(rows)
-os.replace(tmp, os.path.join(docs, "boundary_effects.csv"))
+save_png(fig, os.path.join(docs, "boundary_effects.png"))
+write_csv(os.path.join(docs, "boundary_effects.csv"), rows)
 for r in rows:
     print(r)

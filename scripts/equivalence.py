@@ -16,6 +16,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_files import save_png, write_csv  # noqa: E402
+
 out, docs, layers = sys.argv[1], sys.argv[2], sys.argv[3:]
 
 
@@ -65,12 +68,7 @@ for l in layers:
         "dem_layer_too_thin": s.get("dem_layer_too_thin"),
     })
 os.makedirs(docs, exist_ok=True)
-tmp = os.path.join(docs, ".equivalence.csv.part")
-with open(tmp, "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-    w.writeheader()
-    w.writerows(rows)
-os.replace(tmp, os.path.join(docs, "equivalence.csv"))
+write_csv(os.path.join(docs, "equivalence.csv"), rows)
 
 x = [r["dem_layer_thickness_m"] * 1e6 for r in rows]
 fig, ax = plt.subplots(figsize=(7, 4.2))
@@ -85,8 +83,6 @@ ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 ax.set_title("Pressed rough contact (quick scene, 36 MPa): coupled vs pure DEM")
 fig.tight_layout()
-tmp = os.path.join(docs, ".equivalence.png.part")
-fig.savefig(tmp, dpi=80, format="png")
-os.replace(tmp, os.path.join(docs, "equivalence.png"))
+save_png(fig, os.path.join(docs, "equivalence.png"))
 for r in rows:
     print({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
