@@ -137,7 +137,12 @@ namespace dem
       else if (v > vmax && finite)
         vmax = v, fast = k;
     }
-    const double vlim = instability_speed > 0 ? instability_speed : 50.0 * scene_prm.speed;
+    // 50 x the sliding speed, but not below 10 x the particle speed of a yield-stress
+    // wave, sigma_y / (rho c_p) (11.5 m/s for the bronze; snapping bonds reach it
+    // whatever the sliding speed)
+    const double v_yield = sys.material.yield_stress / (sys.material.density * sys.constants().c_p);
+    const double vlim = instability_speed > 0 ? instability_speed
+                                              : std::max(50.0 * scene_prm.speed, 10.0 * v_yield);
     const double w_ref = 0.01 * scene_prm.pressure * scene.area * sys.prm.element_size;
     const bool energy_from_nothing =
         std::abs(r.energy.external) > w_ref && r.energy.kinetic > std::abs(r.energy.external);

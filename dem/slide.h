@@ -116,7 +116,8 @@ namespace dem
     /// system (once that work exceeds 1 % of the pressure's work over one d).
     /// failure: what a step that threw said (an instability too).
     std::string instability(const std::string &failure = "") const;
-    /// m/s; 0: 50 x the sliding speed (sliding runs reach 2-4 x it)
+    /// m/s; 0: 50 x the sliding speed (sliding runs reach 2-6 x it), at least 10
+    /// sigma_y / (rho c_p)
     double instability_speed = 0.0;
     /// Press only: contact_forces() in bins of 2 d and the approach, averaged over
     /// the output rows of the last tenth of the run.
