@@ -49,7 +49,7 @@ def cof_picture(out):
     save(fig, os.path.join(out, "cof.png"))
 
 
-def zone_picture(out, h5file, d):
+def zone_picture(out, h5file, d, summary=None):
     with h5py.File(h5file, "r") as f:
         x, y = f["x"][:], f["y"][:]
         origin, piece, eps = f["origin"][:], f["fragment"][:], f["eps_p"][:]
@@ -80,9 +80,20 @@ def zone_picture(out, h5file, d):
                         vmax=max(0.05, np.percentile(eps[sel], 99)), marker="h", linewidths=0)
     axs[2].set_title("equivalent plastic strain")
     fig.colorbar(sc, ax=axs[2], orientation="horizontal", fraction=0.08, pad=0.25)
+    bands = []
+    if summary and "overlap_height_m" in summary:
+        # coupled: the overlap bands (FE beyond them)
+        h = summary["overlap_height_m"]
+        bands = [(summary["lower_band_dem_end_m"] - h, summary["lower_band_dem_end_m"], "FE below"),
+                 (summary["upper_band_dem_end_m"], summary["upper_band_dem_end_m"] + h, "FE above")]
     for ax in axs:
         ax.set_aspect("equal")
         ax.set_ylabel("y (um)")
+        for b0, b1, what in bands:
+            if b1 > ymin and b0 < ymax:
+                ax.axhspan(b0 * 1e6, b1 * 1e6, color="k", alpha=0.12, lw=0)
+                ax.text(x.max() * 1e6, 0.5 * (b0 + b1) * 1e6, " overlap band, " + what,
+                        fontsize=7, va="center", ha="left")
     axs[2].set_xlabel("x (um)")
     fig.tight_layout()
     base = os.path.basename(h5file).replace("snapshot_", "zone_").replace(".h5", ".png")
@@ -95,7 +106,7 @@ def main():
     summary = json.load(open(os.path.join(out, "summary.json")))
     d = summary["element_size_m"]
     for h5 in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
-        zone_picture(out, h5, d)
+        zone_picture(out, h5, d, summary)
 
 
 if __name__ == "__main__":
