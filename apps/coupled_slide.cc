@@ -6,7 +6,9 @@
 // fragments.csv, snapshot_NNNN.h5 + snapshots.xdmf (ParaView), summary.json and PNG
 // pictures (scripts/slide_pictures.py).
 //
-//   coupled_slide [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
+//   coupled_slide [--pilot] [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
+//   --pilot: a short pure-DEM run (Run/Pilot fraction of the slide) into
+//   OUTPUT_DIR/pilot that prints the recommended DEM layer and the full run's cost
 #include "apps/common/cli.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/slide_parameters.h"
@@ -103,14 +105,27 @@ int main(int argc, char **argv)
     app::declare_output(prm);
   };
   const std::string script = pictures_script();
+  bool pilot = false;
   auto run = [&](dealii::ParameterHandler &prm) -> int
   {
     // everything is parsed and checked before anything is written
     const dem::Material mat = app::parse_material(prm);
     dem::DEMParameters dem_prm = app::parse_dem(prm);
     app::parse_interaction(prm, dem_prm);
-    const app::SlideParameters sp = app::parse_slide(prm);
-    const app::OutputParameters out = app::parse_output(prm);
+    app::SlideParameters sp = app::parse_slide(prm);
+    app::OutputParameters out = app::parse_output(prm);
+    const app::SlideParameters full = sp; // the scene the pilot predicts for
+    if (pilot)
+    {
+      // a short pure-DEM run of the scene: how deep does damage go, what will the
+      // full run cost (issue 7's smallest model)
+      sp.model = "pure DEM";
+      sp.run.sliding_distance = full.run.sliding_distance * sp.pilot_fraction;
+      sp.out.output_interval = std::min(sp.out.output_interval, sp.run.sliding_distance / 20);
+      sp.run.output_interval = sp.out.output_interval;
+      sp.out.snapshots = {0.0, sp.run.sliding_distance};
+      out.directory += "/pilot";
+    }
     const bool coupled = sp.model == "coupled";
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
 
@@ -377,6 +392,7 @@ int main(int argc, char **argv)
           .num(b + "_welding_depth_m", depth(r.welding))
           .num(b + "_fracture_depth_m", depth(r.fracture));
     }
+    double recommended = 0;
     // the smallest model this scene needs (issue 7): the deepest damage below the
     // valleys plus Coupling/Safe distance, in whole DEM rows
     {
@@ -391,6 +407,7 @@ int main(int argc, char **argv)
       const double rec =
           std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size) / row) * row;
       j.num("deepest_damage_m", deepest).num("recommended_dem_layer_m", rec);
+      recommended = rec;
       std::printf("  damage reached %.3g um below (above) the valleys: recommended Coupling/DEM "
                   "layer thickness >= %.3g um%s\n",
                   deepest * 1e6, rec * 1e6,
@@ -422,6 +439,41 @@ int main(int argc, char **argv)
           .num("time_share_dem", tw > 0 ? cs->time_dem / tw : 0)
           .num("time_share_fem", tw > 0 ? cs->time_fe / tw : 0)
           .num("time_share_coupling", tw > 0 ? cs->time_coupling / tw : 0);
+    }
+    if (pilot)
+    {
+      // the full run's cost from this one's rate: pure DEM with all the elements,
+      // coupled with those within the recommended layers, bands and pads (the DEM
+      // was 76.5 % of the coupled step on the quick scene)
+      const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
+      const double extra = recommended + 2.0 * full.coupling.overlap_cells * row + 2.5 * row;
+      std::size_t n_coupled = 0;
+      for (std::size_t k = 0; k < run.sys.e.size(); ++k)
+      {
+        const double y = run.sys.e.y[k];
+        n_coupled += y >= sc.lower_valley - extra && y <= sc.upper_valley + extra;
+      }
+      const double steps_full =
+          (sc.slide_start + 0.5 * full.scene.speed_ramp + full.run.sliding_distance / full.scene.speed) / dt;
+      const double rate = static_cast<double>(run.sys.step_count) *
+                          static_cast<double>(run.sys.e.size()) / wall; // element-steps/s
+      const double t_pure = steps_full * static_cast<double>(run.sys.e.size()) / rate;
+      const double t_coupled = steps_full * static_cast<double>(n_coupled) / rate / 0.765;
+      j.flag("pilot", true)
+          .num("pilot_distance_m", sp.run.sliding_distance)
+          .num("full_distance_m", full.run.sliding_distance)
+          .num("predicted_full_wall_pure_dem_s", t_pure)
+          .num("predicted_full_wall_coupled_s", t_coupled)
+          .num("predicted_coupled_dem_elements", static_cast<double>(n_coupled));
+      std::printf("\npilot (pure DEM, %.3g of %.3g um): recommended Coupling/DEM layer thickness "
+                  ">= %.3g um (damage grows with sliding: a lower bound for the full run).\n"
+                  "  predicted full run: pure DEM %.0f s (%zu elements), coupled with that layer "
+                  "%.0f s (%zu DEM elements), %.0f steps, on this machine\n",
+                  sp.run.sliding_distance * 1e6, full.run.sliding_distance * 1e6, recommended * 1e6,
+                  t_pure, run.sys.e.size(), t_coupled, n_coupled, steps_full);
+      if (n_coupled >= run.sys.e.size())
+        std::printf("  the damage reaches so deep that the layers would hold every element: run "
+                    "Model = pure DEM (or a taller scene)\n");
     }
     dem::write_file_atomic(out.directory + "/summary.json", j.str());
     if (cs)
@@ -467,5 +519,13 @@ int main(int argc, char **argv)
                 out.directory.c_str());
     return 0;
   };
-  return app::run_app(argc, argv, "coupled_slide", declare, run);
+  // --pilot (this app's own option): a short pure-DEM pilot of the scene that
+  // recommends the DEM layer and predicts the full run's cost
+  std::vector<char *> args;
+  for (int i = 0; i < argc; ++i)
+    if (std::string(argv[i]) == "--pilot")
+      pilot = true;
+    else
+      args.push_back(argv[i]);
+  return app::run_app(static_cast<int>(args.size()), args.data(), "coupled_slide", declare, run);
 }

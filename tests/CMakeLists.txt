@@ -141,6 +141,9 @@ fdc_bad_slide(dt_above_bound "DEM/Time step factor" "--set;DEM/Time step factor=
 add_test(NAME study_runner_runs_and_resumes
   COMMAND bash ${SCENE}/study_resume.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out_study)
 set_tests_properties(study_runner_runs_and_resumes PROPERTIES DEPENDS coupled_slide_coupled_small_run)
+# Issue 7: the pilot's recommendation follows the damage depth (two constructed scenes)
+add_test(NAME coupled_slide_pilot_shallow_vs_deep
+  COMMAND bash ${SCENE}/pilot_compare.sh ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_pilot)
 add_test(NAME bad_slide_unwritable_output
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=/dev/null/fdc
     "-DARGS=--set;Output/Directory=/dev/null/fdc;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"

@@ -107,6 +107,9 @@ namespace app
                         "> 0: press only (no sliding; the equivalence test of coupled and pure "
                         "DEM): the run lasts Loading/Pressure ramp plus this hold, in s, and "
                         "writes contact_forces.csv and the normal approach (>= 0; 0 = slide).");
+      prm.declare_entry("Pilot fraction", "0.1", Patterns::Double(0.001, 1),
+                        "coupled_slide --pilot: the share of Sliding distance the pilot runs "
+                        "(pure DEM), 0.001..1.");
       prm.declare_entry("Max steps", "1000000000", Patterns::Integer(1),
                         "Upper limit on time steps: a sliding distance that needs more is refused "
                         "before the run starts (count).");
@@ -170,6 +173,7 @@ namespace app
       p.run.sliding_distance = positive(prm, "Run", "Sliding distance", "m");
       p.max_steps = static_cast<unsigned long>(prm.get_integer("Max steps"));
       p.run.press_hold = prm.get_double("Press hold time");
+      p.pilot_fraction = prm.get_double("Pilot fraction");
     }
     {
       Subsection sub(prm, "Output");

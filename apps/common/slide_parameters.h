@@ -27,6 +27,7 @@ namespace app
     dem::SlideRunParameters run;
     SlideOutputParameters out;
     unsigned long max_steps = 0;
+    double pilot_fraction = 0.1; ///< coupled_slide --pilot: share of the slide it runs
   };
 
   void declare_slide(dealii::ParameterHandler &prm);
