@@ -25,7 +25,9 @@ A study file is in deal.II ParameterHandler syntax:
       set Type = lines                               # lines | map (stable / unstable over X, Y)
                                                      # | pareto (error of Y[0] against X)
       set Reference = v000                           # pareto: the reference variant; adds
-    end                                              #   <Y>_rel_error columns
+                                                     #   <Y>_rel_error columns
+      set Log y = false                              # lines: logarithmic Y axis
+    end
 
 Every variant runs as `APP --set Output/Directory=OUT/vNNN --set Entry=value ... BASE`
 and keeps its directory. A variant whose directory holds a summary.json written for the
@@ -125,6 +127,7 @@ def read_study(path):
         "y": [y.strip() for y in chart.get("Y", "wall_s").split(",") if y.strip()],
         "type": chart.get("Type", "lines"),
         "reference": chart.get("Reference", ""),
+        "log_y": chart.get("Log y", "false") == "true",
     }
 
 
@@ -246,7 +249,7 @@ def chart(study, rows, path):
         fig.savefig(tmp, dpi=80, format="png")
         os.replace(tmp, path)
         return True
-    fig, axes = plt.subplots(1, len(ys), figsize=(5 * len(ys), 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(ys), figsize=(max(7.5, 5 * len(ys)), 4.5), squeeze=False)
     xkey = study["x"]
     others = [e for e, _ in study["sweeps"] if e != xkey]
     groups = {}
@@ -265,6 +268,8 @@ def chart(study, rows, path):
                     ax.plot([xv], [yv], "rx", ms=10)
         ax.set_xlabel(xkey)
         ax.set_ylabel(ykey)
+        if study["log_y"]:
+            ax.set_yscale("log")
         ax.grid(alpha=0.3)
         if len(groups) > 1:
             ax.legend(fontsize=7)

@@ -37,6 +37,8 @@ namespace
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
     double fine_damping = 0.0;
+    std::size_t band_cells = 4;
+    coupling::WeightShape shape = coupling::WeightShape::linear;
   };
 
   void declare_waves(ParameterHandler &prm)
@@ -58,6 +60,10 @@ namespace
     prm.declare_entry("Fine damping", "0", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
                       "the band (0 = off; 1e9 is 4 % of the DEM's step rate at d = 1 um).");
+    prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
+                      "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
+    prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
+                      "FE weight across the band: linear (default) or cosine.");
   }
 
   WaveList parse_waves(ParameterHandler &prm)
@@ -73,6 +79,9 @@ namespace
     for (const auto &a : dealii::Utilities::split_string_list(prm.get("Wavelengths over h")))
       l.lambdas.push_back(std::stod(a));
     l.fine_damping = prm.get_double("Fine damping");
+    l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
+    l.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
+                                                     : coupling::WeightShape::linear;
     return l;
   }
 
@@ -121,7 +130,7 @@ int main(int argc, char **argv)
     csv.precision(10);
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series;
     std::size_t k = 0, meets = 0, gated = 0;
-    double worst4 = 0, worst8 = 0;
+    double worst4 = 0, worst8 = 0, worst_any = 0;
     for (auto w : list.waves)
       for (bool down : list.directions)
         for (double ang : list.angles)
@@ -137,6 +146,7 @@ int main(int argc, char **argv)
             wc.plane_state = dem_prm.plane_state, wc.material = mat;
             wc.element_size = dem_prm.element_size;
             wc.fine_damping = list.fine_damping;
+            wc.band_cells = list.band_cells, wc.shape = list.shape;
             const coupling::WaveResult r = coupling::run_wave_case(wc);
             const bool split = r.reflected_split >= 0;
             const double refl = split ? r.reflected_split : r.reflected_total;
@@ -150,6 +160,7 @@ int main(int argc, char **argv)
                 << r.reflected_total << ',' << (split ? "outgoing" : "total") << ',' << ang << ','
                 << r.steps << '\n';
             series.back().second.push_back({lh, refl});
+            worst_any = std::max(worst_any, refl);
             if (lh >= 4)
             {
               const double gate = lh >= 8 ? 1e-3 : 1e-2;
@@ -173,6 +184,9 @@ int main(int argc, char **argv)
         .num("cases_meeting_gates", static_cast<double>(meets))
         .num("worst_reflection_lambda_4h_to_8h", worst4)
         .num("worst_reflection_lambda_8h_and_more", worst8)
+        .num("max_reflected_energy_fraction", worst_any)
+        .num("overlap_cells", static_cast<double>(list.band_cells))
+        .text("weight_function", list.shape == coupling::WeightShape::linear ? "linear" : "cosine")
         .text("gates", "reflected < 1e-2 at lambda >= 4 h, < 1e-3 at lambda >= 8 h")
         .num("wall_s", wall);
     dem::write_file_atomic(out.directory + "/summary.json", j.str());

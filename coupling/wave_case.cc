@@ -56,8 +56,9 @@ namespace coupling
     res.lambda_over_h = lambda_over_h;
     const double k = 2 * M_PI / lambda, kx = k * sn, ky = k * cs;
     const double sig = 1.2 * lambda; // envelope width in Y
-    const double travel = 6 * sig + 3 * h * 4;
-    c.band_rows = 4;
+    const double travel = 6 * sig + 3 * h * static_cast<double>(wc.band_cells);
+    c.band_rows = wc.band_cells;
+    c.shape = wc.shape;
     c.fe_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / h)) + c.band_rows;
     c.dem_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / row));
     const double fe_h = c.fe_rows * h, y_b = fe_h, y_a = fe_h - c.band_rows * h;

@@ -16,6 +16,7 @@
 // h is the FE cell height in the band (d sqrt(3)).
 #pragma once
 
+#include "coupling/weights.h"
 #include "dem/parameters.h"
 
 #include <cstddef>
@@ -38,6 +39,8 @@ namespace coupling
     dem::Material material;
     double element_size = 1e-6; ///< d
     double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
+    std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)
+    WeightShape shape = WeightShape::linear;
   };
 
   struct WaveResult
