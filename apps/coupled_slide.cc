@@ -187,6 +187,11 @@ int main(int argc, char **argv)
     std::ostringstream ts, fr;
     ts << timeseries_header();
     fr << fragments_header();
+    auto write_tables = [&]()
+    {
+      dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
+      dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+    };
     std::vector<double> snaps = sp.out.snapshots;
     if (snaps.empty())
       snaps = {0.0, sp.run.sliding_distance};
@@ -253,8 +258,7 @@ int main(int argc, char **argv)
       const std::string bad = run.instability(step_failure);
       if (!bad.empty())
       {
-        dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
-        dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+        write_tables();
         dem::JsonObject j;
         j.text("model", sp.model)
             .flag("stable", false)
@@ -289,8 +293,7 @@ int main(int argc, char **argv)
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
       dealii::TimerOutput::Scope t(timer, "files");
-      dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
-      dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+      write_tables();
     }
     // summary: mean COF over thirds of the slide (stages are not detected
     // automatically), fragments at the end, energy balance
@@ -383,6 +386,10 @@ int main(int argc, char **argv)
     }
     // how deep damage reached below (above) each surface's extreme valley: what the
     // DEM layer must hold (negative: only inside the asperities; none: -1)
+    // and the smallest model this scene needs (issue 7): the deepest damage below
+    // the valleys plus Coupling/Safe distance, in whole DEM rows
+    const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
+    double recommended = 0, deepest = 0;
     for (bool lo : {true, false})
     {
       const dem::DamageReach r = run.reach_depth(lo);
@@ -391,19 +398,10 @@ int main(int argc, char **argv)
       j.num(b + "_plastic_depth_m", depth(r.plastic))
           .num(b + "_welding_depth_m", depth(r.welding))
           .num(b + "_fracture_depth_m", depth(r.fracture));
+      for (double v : {r.plastic, r.welding, r.fracture})
+        deepest = std::max(deepest, v);
     }
-    double recommended = 0;
-    // the smallest model this scene needs (issue 7): the deepest damage below the
-    // valleys plus Coupling/Safe distance, in whole DEM rows
     {
-      double deepest = 0;
-      for (bool lo : {true, false})
-      {
-        const dem::DamageReach r = run.reach_depth(lo);
-        for (double v : {r.plastic, r.welding, r.fracture})
-          deepest = std::max(deepest, v);
-      }
-      const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
       const double rec =
           std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size) / row) * row;
       j.num("deepest_damage_m", deepest).num("recommended_dem_layer_m", rec);
@@ -445,7 +443,6 @@ int main(int argc, char **argv)
       // the full run's cost from this one's rate: pure DEM with all the elements,
       // coupled with those within the recommended layers, bands and pads (the DEM
       // was 76.5 % of the coupled step on the quick scene)
-      const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
       const double extra = recommended + 2.0 * full.coupling.overlap_cells * row + 2.5 * row;
       std::size_t n_coupled = 0;
       for (std::size_t k = 0; k < run.sys.e.size(); ++k)

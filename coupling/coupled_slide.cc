@@ -146,23 +146,22 @@ namespace coupling
       b->hs = std::make_unique<Handshake>(*b->fe, s, *b->w, static_cast<int>(b->pad_group));
       b->hs->fine_damping = cp.fine_damping;
     }
-    bool found = false;
-    for_each_fe_entry(*lower.fe,
-                      [&](unsigned int li, unsigned int c, const dealii::Point<2> &x)
-                      {
-                        if (!found && c == 0 && std::abs(x[1] - ml.y0) < 1e-3 * row)
-                          base_entry_ = li, found = true;
-                      });
-    bool found_top = false;
-    for_each_fe_entry(*upper.fe,
-                      [&](unsigned int li, unsigned int c, const dealii::Point<2> &x)
-                      {
-                        if (!found_top && c == 1 && std::abs(x[1] - (mu.y0 + mu.height)) < 1e-3 * row)
-                          top_entry_ = li, found_top = true;
-                      });
-    if (!found || !found_top)
-      throw std::logic_error("CoupledSlide: no FE node on the lower block's bottom or the upper "
-                             "block's top");
+    // the FE entries the observers read: the base's x, the top's y
+    auto entry_at = [&](const fem::Block &blk, unsigned int comp, double y, const char *what)
+    {
+      int found = -1;
+      for_each_fe_entry(blk,
+                        [&](unsigned int li, unsigned int c, const dealii::Point<2> &x)
+                        {
+                          if (found < 0 && c == comp && std::abs(x[1] - y) < 1e-3 * row)
+                            found = static_cast<int>(li);
+                        });
+      if (found < 0)
+        throw std::logic_error(std::string("CoupledSlide: no FE node on ") + what);
+      return static_cast<unsigned int>(found);
+    };
+    base_entry_ = entry_at(*lower.fe, 0, ml.y0, "the lower block's bottom");
+    top_entry_ = entry_at(*upper.fe, 1, mu.y0 + mu.height, "the upper block's top");
     run_->coupling = this;
   }
 

@@ -69,9 +69,9 @@ namespace coupling
     {
       // weights multiply: a second band (the other body of a sliding scene) leaves
       // the first's untouched (each is 1 outside its band)
-      const double wk = w.dem_cell_weight(e.y[k], row);
       if (e.weight[k] == 0.0)
         continue; // a pad of another band
+      const double wk = w.dem_cell_weight(e.y[k], row);
       if (!(wk > 1e-12))
       {
         if (!pads)

@@ -125,18 +125,11 @@ namespace dem
   {
     if (rows.empty())
       return "";
-    const SlideRow &r = rows.back();
-    std::size_t fast = 0;
-    double vmax = -1;
-    bool finite = std::isfinite(r.energy.kinetic) && std::isfinite(r.energy.elastic);
-    for (std::size_t k = 0; k < sys.e.n_local; ++k)
-    {
-      const double v = std::hypot(sys.e.vx[k], sys.e.vy[k]);
-      if (!std::isfinite(v) || !std::isfinite(sys.e.x[k]) || !std::isfinite(sys.e.y[k]))
-        finite = false, fast = k, vmax = HUGE_VAL;
-      else if (v > vmax && finite)
-        vmax = v, fast = k;
-    }
+    const SlideRow &r = rows.back(); // observe() found the fastest element
+    const std::size_t fast = fastest_;
+    const double vmax = r.max_speed;
+    const bool finite =
+        finite_state_ && std::isfinite(r.energy.kinetic) && std::isfinite(r.energy.elastic);
     // 50 x the sliding speed, but not below 10 x the particle speed of a yield-stress
     // wave, sigma_y / (rho c_p) (11.5 m/s for the bronze; snapping bonds reach it
     // whatever the sliding speed)
@@ -235,8 +228,25 @@ namespace dem
     r.pairs = sys.pair_counts();
     r.welded_area = sys.bonds.welded_area;
     r.broken_area = sys.bonds.broken_area;
+    // the fastest element, and whether the state is finite (the instability
+    // detector reads both)
+    fastest_ = 0, finite_state_ = true;
     for (std::size_t k = 0; k < sys.e.n_local; ++k)
-      r.max_speed = std::max(r.max_speed, std::hypot(sys.e.vx[k], sys.e.vy[k]));
+    {
+      const double v = std::hypot(sys.e.vx[k], sys.e.vy[k]);
+      if (!std::isfinite(v) || !std::isfinite(sys.e.x[k]) || !std::isfinite(sys.e.y[k]))
+      {
+        if (finite_state_)
+          fastest_ = k;
+        finite_state_ = false;
+      }
+      else if (v > r.max_speed)
+      {
+        r.max_speed = v;
+        if (finite_state_)
+          fastest_ = k;
+      }
+    }
     update_reach();
     if (press_only() && sys.time >= 0.9 * t_end_ - 0.5 * sys.dt())
     {

@@ -131,6 +131,8 @@ namespace dem
     void update_reach();
     double distance_ = 0.0, t_end_ = 0.0, dt_out_ = 0.0, next_out_ = 0.0;
     double platen_y0_ = 0.0;
+    std::size_t fastest_ = 0;  ///< observe(): the fastest (or first non-finite) element
+    bool finite_state_ = true; ///< observe(): positions and speeds finite
     std::vector<double> cf_sum_;
     std::size_t cf_samples_ = 0;
     double approach_sum_ = 0.0;
