@@ -168,6 +168,8 @@ namespace coupling
   void CoupledSlide::step()
   {
     const auto t0 = clock::now();
+    lower.hs->kick_pad_reactions();
+    upper.hs->kick_pad_reactions();
     lower.fe->step();
     upper.fe->step();
     const auto t1 = clock::now();
@@ -234,7 +236,7 @@ namespace coupling
       r.elastic += e.elastic * t;
       r.plastic += e.plastic * t;
       r.damping += e.damping * t + b->hs->damping_work();
-      r.external += e.external * t;
+      r.external += e.external * t + b->hs->pad_work();
     }
   }
 

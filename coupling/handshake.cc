@@ -83,6 +83,7 @@ namespace coupling
         // keeps the integrator finite (its velocity is prescribed)
         pads->push_back(k);
         e.weight[k] = 0.0;
+        e.vol_weight[k] = 0.0;
         e.mass[k] *= 1e-12, e.inv_mass[k] = 1.0 / e.mass[k];
         e.inertia[k] *= 1e-12, e.inv_inertia[k] = 1.0 / e.inertia[k];
         e.no_fracture[k] = 1;
@@ -90,6 +91,11 @@ namespace coupling
         continue;
       }
       e.weight[k] *= wk;
+      // the volumetric energy at the point weight: with linear weights the mean
+      // of a pair's ends equals its midpoint weight, so a uniform P puts the
+      // same forces as the pair weight (patch test) while the forces of a
+      // varying P stay the gradient of the booked energy (System's mixed pairs)
+      e.vol_weight[k] *= w.dem_weight(e.y[k]);
       e.mass[k] *= wk, e.inv_mass[k] = 1.0 / e.mass[k];
       e.inertia[k] *= wk, e.inv_inertia[k] = 1.0 / e.inertia[k];
       if (wk < 1.0)
@@ -180,6 +186,8 @@ namespace coupling
         }
         pads_.push_back(pd);
       }
+      pad_fx_.assign(pads_.size(), 0.0);
+      pad_fy_.assign(pads_.size(), 0.0);
       auto &gr = s.groups[static_cast<std::size_t>(pad_group)];
       gr.kind = dem::GroupKind::kinematic;
       gr.fix_x = gr.fix_y = gr.fix_rotation = true;
@@ -217,6 +225,47 @@ namespace coupling
     if (solver_->info() != Eigen::Success)
       throw std::runtime_error("coupling::Handshake: the multiplier matrix is singular (an "
                                "overlap FE node without DEM elements near it?)");
+    gather_pad_forces(); // of the forces s.setup() computed: the first step's first kick
+  }
+
+  void Handshake::gather_pad_forces()
+  {
+    if (pads_.empty())
+      return;
+    pad_step_ = s_.step_count;
+    pad_force_.assign(fe_.velocity().locally_owned_size(), 0.0);
+    for (std::size_t m = 0; m < pads_.size(); ++m)
+    {
+      const Pad &pd = pads_[m];
+      const double fx = s_.e.fx[pd.k], fy = s_.e.fy[pd.k], tq = s_.e.torque[pd.k];
+      // their work on the FE over the last drift (trapezoid, as the DEM books
+      // the pads' work on it as external: the two cancel in a coupled balance)
+      pad_work_ += 0.5 * ((pad_fx_[m] + fx) * s_.e.dx[pd.k] + (pad_fy_[m] + fy) * s_.e.dy[pd.k]);
+      pad_fx_[m] = fx, pad_fy_[m] = fy;
+      for (int a = 0; a < 4; ++a)
+      {
+        const Node &nd = pad_nodes_[pd.node[a]];
+        // work f . u(X) + tq rot(X), rot = (du_y/dx - du_x/dy) / 2
+        pad_force_[nd.dof[0]] += pd.phi[a] * fx - 0.5 * pd.gy[a] * tq;
+        pad_force_[nd.dof[1]] += pd.phi[a] * fy + 0.5 * pd.gx[a] * tq;
+      }
+    }
+  }
+
+  void Handshake::kick_pad_reactions()
+  {
+    if (pad_force_.empty())
+      return;
+    fem::Vec &v = fe_.velocity();
+    const fem::Vec &m = fe_.lumped_mass();
+    const double h = 0.5 * s_.dt() / s_.prm.element_size; // FE masses per unit thickness
+    for (std::size_t i = 0; i < pad_force_.size(); ++i)
+    {
+      const auto li = static_cast<unsigned int>(i);
+      if (pad_force_[i] != 0.0 && !fe_.is_prescribed(li))
+        v.local_element(li) += h * pad_force_[i] / m.local_element(li);
+    }
+    fe_.velocity_changed();
   }
 
   void Handshake::constraint(const std::vector<double> &vfe, const std::vector<double> &vdem,
@@ -244,9 +293,14 @@ namespace coupling
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     const fem::Vec &f = fe_.net_force();
     const fem::Vec &m = fe_.lumped_mass();
+    const double t = s_.prm.element_size; // FE masses and forces per unit thickness
     for (unsigned int i = 0; i < nl; ++i)
-      vfe[i] = v.local_element(i) +
-               (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
+    {
+      double fi = f.local_element(i);
+      if (!pad_force_.empty() && !fe_.is_prescribed(i))
+        fi += pad_force_[i] / t;
+      vfe[i] = v.local_element(i) + (h > 0 && m.local_element(i) > 0 ? h * fi / m.local_element(i) : 0.0);
+    }
     if (h > 0)
       for (std::size_t k = 0; k < s_.e.size(); ++k)
         vdx[k] += h * s_.e.fx[k] * s_.e.inv_mass[k], vdy[k] += h * s_.e.fy[k] * s_.e.inv_mass[k];
@@ -271,6 +325,14 @@ namespace coupling
   double Handshake::correct_velocities()
   {
     fem::Vec &v = fe_.velocity();
+    // the pads' reactions of the DEM forces just computed: the second half of
+    // their kick (the first comes before the next FE step); not again if the DEM
+    // has not stepped since (the projection of initial velocities)
+    if (s_.step_count != pad_step_)
+    {
+      gather_pad_forces();
+      kick_pad_reactions();
+    }
     // scratch kept between steps: nothing is allocated once the sizes are set
     constrained_velocities(vfe_, vdx_, vdy_);
     if (fine_damping > 0)
@@ -345,7 +407,12 @@ namespace coupling
     const unsigned int nl = f.locally_owned_size();
     std::vector<double> afe(nl, 0.0);
     for (unsigned int i = 0; i < nl; ++i)
-      afe[i] = m.local_element(i) > 0 ? f.local_element(i) / m.local_element(i) : 0.0;
+    {
+      double fi = f.local_element(i);
+      if (!pad_force_.empty() && !fe_.is_prescribed(i))
+        fi += pad_force_[i] / s_.prm.element_size;
+      afe[i] = m.local_element(i) > 0 ? fi / m.local_element(i) : 0.0;
+    }
     out_fe.assign(nl, 0.0);
     out_dem_x.assign(s_.e.size(), 0.0);
     out_dem_y.assign(s_.e.size(), 0.0);
@@ -433,6 +500,7 @@ namespace coupling
 
   void Handshake::step()
   {
+    kick_pad_reactions();
     fe_.step();
     move_pads();
     s_.step();

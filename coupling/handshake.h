@@ -74,6 +74,10 @@ namespace coupling
     double fine_damping = 0.0;
     /// Energy the fine-fluctuation damping has removed (J, thickness d).
     double damping_work() const { return damping_work_; }
+    /// Work of the pads' reactions on the FE (J, thickness d). The DEM books
+    /// the pads' work on it as external work of their group; a coupled energy
+    /// balance adds this to cancel it (the exchange is internal).
+    double pad_work() const { return pad_work_; }
     /// Constrained accelerations of the current forces: the forces the
     /// multipliers add to f_fe and f_dem so that the accelerations satisfy the
     /// constraint (patch test). out_fe: per FE local entry, per unit thickness
@@ -96,6 +100,11 @@ namespace coupling
     /// the FE's current displacement and rotation (after the FE step, before
     /// the DEM's; step() does this).
     void move_pads();
+    /// Half a kick of the pads' reactions onto the FE (before the FE step; step()
+    /// does this). The pads move with the FE, so the forces the band's elements
+    /// put on them are the FE's (N^T f, the torque through the FE rotation):
+    /// without them the weighted DEM is not conservative and leaks momentum.
+    void kick_pad_reactions();
 
   private:
     /// g = B v_fe - C v_dem for one component (vfe: per FE local entry).
@@ -137,6 +146,12 @@ namespace coupling
     void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                            std::vector<double> &vdy);
     std::vector<double> fe_dv_;
+    /// the pads' reactions of the last DEM forces per FE local entry (N, thickness d)
+    std::vector<double> pad_force_;
+    std::vector<double> pad_fx_, pad_fy_; ///< per pad, for the work
+    double pad_work_ = 0.0;
+    std::size_t pad_step_ = 0; ///< the DEM step of pad_force_
+    void gather_pad_forces();
     /// bt = B^T lam per multiplier node; dem(k, (C^T lam)_k) per band element
     template <typename DemShare>
     void transpose(const Eigen::VectorXd &lam, std::vector<double> &bt, DemShare &&dem) const;

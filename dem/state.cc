@@ -15,6 +15,7 @@ namespace dem
           &sxx, &syy, &sxy,    &szz,    &eps_p,   &w_plastic, &ln_j,     &eps_zz_p, &p_side})
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
+    vol_weight.resize(n, 1.0);
     volume_measure.resize(n, 0);
     no_fracture.resize(n, 0);
     elastic.resize(n, 0);
@@ -50,7 +51,8 @@ namespace dem
           for (Vec *v : {&x,    &y,        &vx,      &vy,          &theta,  &omega,  &dx,
                          &dy,   &dtheta,   &fx,      &fy,          &torque, &radius, &volume0,
                          &mass, &inv_mass, &inertia, &inv_inertia, &weight, &sxx,    &syy,
-                         &sxy,  &szz,      &eps_p,   &w_plastic,   &ln_j,   &eps_zz_p, &p_side})
+                         &sxy,  &szz,      &eps_p,   &w_plastic,   &ln_j,   &eps_zz_p, &p_side,
+                         &vol_weight})
             (*v)[to] = (*v)[from];
         });
     resize(m);

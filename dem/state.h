@@ -34,6 +34,10 @@ namespace dem
     // geometry and inertia (mass and inertia already scaled by the weight)
     Vec radius, volume0, mass, inv_mass, inertia, inv_inertia;
     Vec weight; // handshake weight, 1 outside the overlap zone
+    // handshake weight of the element's volumetric energy (and of the forces of
+    // its P): 1 - w at the element's centre, where `weight` (its mass) is the
+    // mean over its cell (coupling/handshake.h)
+    Vec vol_weight;
 
     // averaged stress sigma_hat = F^-1 S (Eq. 1 with the fabric correction), sigma_zz
     Vec sxx, syy, sxy, szz;

@@ -243,9 +243,12 @@ namespace dem
       for (std::size_t k = 0; k < np; ++k)
         elem_pairs_[fill[p.i[k]]++] = k, elem_pairs_[fill[p.j[k]]++] = k;
     }
+    mixed_pairs_.clear();
     for (std::size_t k = 0; k < np; ++k)
     {
       const int a = p.i[k], b = p.j[k];
+      if (p.weight[k] != e.vol_weight[a] || p.weight[k] != e.vol_weight[b])
+        mixed_pairs_.push_back(k);
       const double wa = e.radius[a] * p.area0[k] / e.volume0[a];
       const double wb = e.radius[b] * p.area0[k] / e.volume0[b];
       pw_a_[k] = wa, pw_b_[k] = wb;
@@ -902,6 +905,33 @@ namespace dem
       }
       apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
     }
+    // Handshake weights (coupling/handshake.h): the element's volumetric part P
+    // is energy of the element, booked at the element's weight (elastic_energy),
+    // so the force it puts on each of its pairs must carry the element's weight,
+    // not the pair's (which the loop above applied to the whole side stress). On
+    // the band's pairs whose weight differs from an end's, the difference goes
+    // here, along the pair (no torque, no damping). Without it the weighted DEM is
+    // not conservative: an element's P measured from pads it cannot push (pair
+    // weight 0) grew without a force against it, and in the coupled vibration the
+    // band's FE-end row (element weight 0.016, pairs to the row above at 0.125)
+    // carried a mode that grew x10 per 2000 steps (Handshake.* tests; docs/coupling.md).
+    for (std::size_t k : mixed_pairs_)
+    {
+      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        continue; // contacts carry no P; the band is elastic and has no welds
+      const int a = p.i[k], b = p.j[k];
+      const double qa = p.q_ij[k], qb = p.q_ji[k], wk = p.weight[k];
+      double area = p.area0[k];
+      if (current_area)
+        area *= 0.5 * (jr_[a] / qa + jr_[b] / qb);
+      // the arm-weighted mean of both ends' beta P (pair_energy's pbar), each end
+      // at its own weight minus the pair's
+      const double sig = (qa * beta_a_[k] * (e.vol_weight[a] - wk) * e.p_side[a] +
+                          qb * beta_b_[k] * (e.vol_weight[b] - wk) * e.p_side[b]) /
+                         (qa + qb) * area;
+      const double fx = sig * p.nx[k], fy = sig * p.ny[k];
+      e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
+    }
   }
 
   void System::compute_forces()
@@ -1145,7 +1175,7 @@ namespace dem
       u += p.weight[k] * pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k],
                                      e.p_side[p.i[k]], e.p_side[p.j[k]], p.tau_f[k]);
     for (std::size_t k = 0; k < e.n_local; ++k)
-      u += e.weight[k] * e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
+      u += e.vol_weight[k] * e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
     return u;
   }
 

@@ -235,6 +235,7 @@ namespace dem
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
+    std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return
     std::vector<int> nlinked_;
     std::vector<std::uint8_t> fresh_metric_; // metric weights not yet live (book their start)

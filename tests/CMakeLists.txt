@@ -10,7 +10,8 @@ add_executable(dem_unit_tests
   unit/test_boundary_groups.cc
   unit/test_bonds.cc
   unit/test_fracture.cc
-  unit/test_slide.cc)
+  unit/test_slide.cc
+  unit/test_weighted_lattice.cc)
 target_link_libraries(dem_unit_tests PRIVATE dem GTest::gtest_main)
 target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)
@@ -121,19 +122,20 @@ add_test(NAME coupled_slide_default_scene_no_warning
     "-DEXPECT_JSON=\"dem_layer_too_thin\": false;\"stable\": true"
     -P ${SCENE}/run_app_check.cmake)
 # the instability detector (issues 6, 7): a time step of 2x the bound (0.628 d/c_p)
-# stops the run naming the time step; the coupled quick scene without the
-# fine-fluctuation damping stops naming the overlap (its FE-end row's mode)
+# stops the run naming the time step
 add_test(NAME coupled_slide_unstable_time_step
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_dt
     "-DARGS=--set;Model/Model=pure DEM;--set;DEM/Time step factor=1.26;--set;DEM/Allow unstable time step=true;--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_dt;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
     -DEXPECT_FAIL=ON -DKEEPS_OUTPUT=ON "-DEXPECT_MSG=became unstable.*Likely cause: the time step"
     "-DEXPECT_JSON=\"stable\": false"
     -P ${SCENE}/run_app_check.cmake)
-add_test(NAME coupled_slide_unstable_without_fine_damping
-  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_fd
-    "-DARGS=--set;Coupling/Fine damping=0;--set;Run/Sliding distance=14e-6;--set;Output/Snapshots=0;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_unstable_fd;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
-    -DEXPECT_FAIL=ON -DKEEPS_OUTPUT=ON "-DEXPECT_MSG=became unstable.*Likely cause: the overlap"
-    "-DEXPECT_JSON=\"stable\": false"
+# the coupled quick scene without the fine-fluctuation damping stays stable
+# (until the band's volumetric forces carried the element weights, it stopped
+# here naming the overlap: its FE-end row's mode)
+add_test(NAME coupled_slide_stable_without_fine_damping
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_undamped_fd
+    "-DARGS=--set;Coupling/Fine damping=0;--set;Run/Sliding distance=14e-6;--set;Output/Snapshots=0;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_undamped_fd;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_JSON=\"stable\": true"
     -P ${SCENE}/run_app_check.cmake)
 fdc_bad_slide(dt_above_bound "DEM/Time step factor" "--set;DEM/Time step factor=1.26")
 

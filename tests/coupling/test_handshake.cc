@@ -137,14 +137,18 @@ namespace
   struct VibrationResult
   {
     double g0, r0, worst_r, worst_e, worst_p, e_end, worst_cd, e_max, damped;
+    double cd_max_first, cd_max_last; ///< largest rise of the cd energy in the first / last quarter
   };
 
-  VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0)
+  VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0,
+                                    double amplitude = 0.02,
+                                    coupling::WeightShape shape = coupling::WeightShape::linear)
   {
     test::Column c;
     c.mat.plasticity = false;
+    c.shape = shape;
     const double top = c.y_a() + c.dem_rows * c.row();
-    const double a = 0.02; // m/s: strains ~ a / c_p ~ 5e-6
+    const double a = amplitude; // m/s: strains ~ a / c_p ~ 5e-6 at 0.02
     c.build({},
             [&](const dealii::Point<2> &p)
             {
@@ -214,12 +218,20 @@ namespace
       if (n == 0)
         e0cd = energy_cd();
       else if (n % 20 == 0)
-        worst_cd = std::max(worst_cd, std::abs(energy_cd() - e0cd) / e0cd);
+      {
+        const double de = energy_cd() / e0cd - 1;
+        worst_cd = std::max(worst_cd, std::abs(de));
+        if (n <= steps / 4)
+          r.cd_max_first = std::max(r.cd_max_first, de);
+        else if (n > 3 * steps / 4)
+          r.cd_max_last = std::max(r.cd_max_last, de);
+      }
 
       r.worst_r = std::max(r.worst_r, c.hs->residual());
       if (std::getenv("FDC_DEBUG") && n % (steps / 20) == 0)
       {
-        std::printf("  step %d: energy %+.4e of E0\n", n, energy() / e0 - 1);
+        std::printf("  step %d: energy %+.4e of E0, cd %+.4e\n", n, energy() / e0 - 1,
+                    n > 0 ? energy_cd() / e0cd - 1 : 0.0);
         if (energy() > 3 * e0)
         {
           // where the energy sits: DEM kinetic energy by row, relative speeds
@@ -270,63 +282,86 @@ TEST(Handshake, ConstraintMomentumAndEnergyOfACoupledVibration)
     EXPECT_LT(r->worst_r, 1e-10); // the issue's bound
     EXPECT_LT(r->worst_p, 1e-10); // momentum: rounding over 4000 steps
   }
-  // Measured: half-step 1.35e-3 (a rise, ~3e-7 per step, which is the start of
-  // an instability: FineDampedCouplingStaysStableOver1e5Steps), full-step -20 %
-  // (the projection of the integer-step velocity removes the violation each
-  // trial step makes). Bound: 5e-3 for the
-  // default, and the default at least 10x better.
-  EXPECT_LT(h.worst_e, 5e-3);
+  // Measured (4000 steps): half-step constraint, energy with the central
+  // differences' kinetic energy 1/2 v_{n-1/2} M v_{n+1/2} (the quantity the
+  // scheme conserves for a linear system) 2.9e-6, with the integer-step
+  // velocities 1.3e-4 (their O(dt^2) oscillation, bounded: no trend over 1e5
+  // steps, UndampedCouplingKeepsItsEnergyOver1e5Steps); full-step -36 % (the
+  // projection of the integer-step velocity removes the violation each trial
+  // step makes). Bounds: the issue's 1e-4 on the conserved measure, 5e-4 on the
+  // integer-step one, the default at least 10x better than full-step.
+  EXPECT_LT(h.worst_cd, 1e-4);
+  EXPECT_LT(h.worst_e, 5e-4);
   EXPECT_LT(10 * h.worst_e, f.worst_e);
-  // KNOWN GAP (issue 6 open): the issue asks for < 1e-4 over 1e5 steps, no trend.
-  if (std::getenv("FDC_KNOWN_GAPS"))
-    EXPECT_LT(h.worst_e, 1e-4);
-  else
-    std::printf("KNOWN GAP coupled energy: %.3g of E0 over %d steps, rising (limit 1e-4 over 1e5)\n",
-                h.worst_e, steps);
 }
 
-// Fine-fluctuation damping (DESIGN.md 6): on the same vibration it must stop
-// the slow energy rise of the undamped coupling, conserve momentum, and leave
-// the smooth standing wave (what the mesh carries) nearly untouched.
-TEST(Handshake, FineFluctuationDampingStopsTheEnergyRise)
+// Fine-fluctuation damping (DESIGN.md 6): on the same vibration it only takes
+// energy (what the damping books), conserves momentum (the DEM's loss goes to
+// the FE), and leaves the smooth standing wave (what the mesh carries) nearly
+// untouched.
+TEST(Handshake, FineFluctuationDampingOnlyTakesEnergy)
 {
   const int steps = std::getenv("FDC_VIBRATION_STEPS") ? std::atoi(std::getenv("FDC_VIBRATION_STEPS")) : 4000;
-  const VibrationResult u = coupled_vibration(true, steps, 0.0);
   const VibrationResult d = coupled_vibration(true, steps, 1e9);
   EXPECT_LT(d.worst_r, 1e-10);
-  EXPECT_LT(d.worst_p, 1e-10); // internal: the momentum taken from the DEM goes to the FE
-  // measured: undamped +1.35e-3 at the end (rising); damped at 1e9 1/s (4 % of
-  // the DEM step's rate) at most +1.5e-4 early, -1.3e-3 at the end
+  EXPECT_LT(d.worst_p, 1e-10);
+  // measured (4000 steps, 1e9 1/s = 4 % of the DEM step's rate): at most
+  // +1.0e-4 above E0 (the integer-step oscillation, as undamped), the end
+  // below E0, the damping's take of the standing wave small
+  EXPECT_LT(d.e_max, 5e-4);
   EXPECT_LT(d.e_end, 0.0);
-  EXPECT_LT(d.e_max, 0.2 * u.e_max);
-  EXPECT_GT(d.e_end, -5e-3); // the smooth wave itself is hardly touched
+  EXPECT_GT(d.e_end, -5e-3);
+  EXPECT_GT(d.damped, 0.0);
 }
 
-// Over 1e5 steps (the issue's length): undamped, the coupled vibration is
-// unstable. The "slow rise" of the first 4000 steps is the start of a mode of
-// the band's FE-end row (DEM weight 0.016, pairs to the row above at 0.125,
-// pads and same-row pairs at 0): its speed grows from 0.02 to 5 m/s while the
-// other rows stay near 0.1, and the energy goes x10 per 2000 steps after step
-// 10,000 (+3.5 E0 at 16,000, NaN at 26,000). Raising that row's mass weight to
-// 0.06 held it over 4e4 steps (+-2e-3), 0.125 did not: not a robust cure. With
-// the fine-fluctuation damping at 1e9 1/s it stays stable.
-TEST(Handshake, FineDampedCouplingStaysStableOver1e5Steps)
+// Over 1e5 steps (the issue's length), undamped. Until the volumetric forces
+// of the band's elements carried the element's weight (dem::System's mixed
+// pairs) and the pads' reactions went to the FE (Handshake::kick_pad_reactions),
+// this vibration was unstable: a mode of the band's FE-end row (element weight
+// 0.016, pairs to the row above at 0.125, to the pads at 0) grew x10 per 2000
+// steps after step 10,000 and was NaN at 26,000, and the fine-fluctuation
+// damping was needed to hold it. Now the coupled system conserves energy.
+TEST(Handshake, UndampedCouplingKeepsItsEnergyOver1e5Steps)
 {
   const int steps = 100000;
-  const VibrationResult d = coupled_vibration(true, steps, 1e9);
-  EXPECT_LT(d.worst_r, 1e-10); // the issue's constraint bound
-  EXPECT_LT(d.worst_p, 1e-10); // momentum to rounding
-  // no growth: never above E0 by more than 1e-3 (measured +1.5e-4, early);
-  // the damping takes 4.6 % of the standing wave in 1e5 steps (measured)
-  EXPECT_LT(d.e_max, 1e-3);
-  EXPECT_GT(d.e_end, -0.1);
-  const VibrationResult u = coupled_vibration(true, 20000, 0.0);
-  if (std::getenv("FDC_KNOWN_GAPS"))
-    EXPECT_LT(u.worst_e, 1e-4);
-  else
-    std::printf("KNOWN GAP undamped coupling: energy x %.3g after 20000 steps (unstable mode of "
-                "the band's FE-end row; the issue asks for < 1e-4 over 1e5 steps)\n",
-                1 + u.e_max);
+  const VibrationResult u = coupled_vibration(true, steps, 0.0);
+  EXPECT_LT(u.worst_r, 1e-10); // the issue's constraint bound
+  EXPECT_LT(u.worst_p, 1e-10); // momentum to rounding
+  // the issue's bound, relative energy error < 1e-4 over 1e5 steps, on the
+  // scheme's conserved energy (measured 2.3e-5); the integer-step energy
+  // oscillates within +3e-5..+1.8e-4 (measured) without a trend
+  EXPECT_LT(u.worst_cd, 1e-4);
+  EXPECT_LT(u.worst_e, 5e-4);
+  // The conserved measure does drift, slowly: +2.1e-5 over the 1e5 steps,
+  // about linearly in time (measured). The drift is of the DEM's geometric
+  // nonlinearity (the measure is exact for a linear system), not of the
+  // coupling's algebra: it scales with the amplitude (0.005, 0.02, 0.08 m/s
+  // gave 5.3e-6, 2.1e-5, 8.5e-5 at 1e5 steps), where a coupling inconsistency
+  // would give the same relative drift at any amplitude. Checked here with a
+  // quarter of the amplitude over half the steps: drift per step x0.25
+  // (0.28 measured), bound 0.5.
+  const VibrationResult q = coupled_vibration(true, steps / 2, 0.0, 0.005);
+  const double rate = u.cd_max_last / steps, rate_q = q.cd_max_last / (steps / 2);
+  std::printf("undamped coupling: cd energy drift %.3g per step at 0.02 m/s, %.3g at 0.005 m/s "
+              "(ratio %.3g)\n",
+              rate, rate_q, rate_q / rate);
+  EXPECT_LT(rate_q, 0.5 * rate);
+}
+
+// Cosine weights (the other Weight function): before the element-weighted P
+// forces they grew faster than the linear ones (x2.5 in 4000 steps); the
+// energy consistency holds for any weight profile, so they keep their energy
+// too (measured over 30,000 steps: 7.1e-6 conserved measure, 1.6e-4 integer
+// step). Not the patch test: their pair midpoint weight is not the mean of the
+// ends', so a uniform P puts a force the FE shape functions cannot take exactly.
+TEST(Handshake, CosineWeightsKeepTheirEnergyToo)
+{
+  const VibrationResult c =
+      coupled_vibration(true, 20000, 0.0, 0.02, coupling::WeightShape::cosine);
+  EXPECT_LT(c.worst_r, 1e-10);
+  EXPECT_LT(c.worst_p, 1e-10);
+  EXPECT_LT(c.worst_cd, 1e-4);
+  EXPECT_LT(c.worst_e, 5e-4);
 }
 
 // The overlap is elastic (DESIGN.md 6): under a uniform strain past yield, the
