@@ -126,7 +126,8 @@ int main(int argc, char **argv)
                 dem_prm.element_size * 1e6);
     std::ostringstream csv;
     csv << "wave,incidence_deg,direction,wavelength_over_h,reflected_energy_fraction,"
-           "reflected_total_fraction,measure,requested_incidence_deg,steps\n";
+           "reflected_total_fraction,measure,requested_incidence_deg,steps,"
+           "reflected_outgoing_fraction,reflected_reference_fraction,reference_left_fraction\n";
     csv.precision(10);
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series;
     std::size_t k = 0, meets = 0, gated = 0;
@@ -148,17 +149,27 @@ int main(int argc, char **argv)
             wc.fine_damping = list.fine_damping;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
             const coupling::WaveResult r = coupling::run_wave_case(wc);
-            const bool split = r.reflected_split >= 0;
-            const double refl = split ? r.reflected_split : r.reflected_total;
+            // the measure: against the pure-DEM reference (DEM -> FE, any angle and
+            // wavelength), else the 1-D split (FE -> DEM, normal), else the total left
+            const bool refm = r.reflected_reference >= 0, split = r.reflected_split >= 0;
+            const double refl =
+                refm ? r.reflected_reference : (split ? r.reflected_split : r.reflected_total);
+            const char *measure = refm ? "reference" : (split ? "outgoing" : "total");
             ++k;
-            std::printf("  [%zu/%zu] %s, lambda %.3g h, %.1f deg: reflected %.3g (%s), %zu steps\n",
+            std::printf("  [%zu/%zu] %s, lambda %.3g h, %.1f deg: reflected %.3g (%s), %zu steps%s\n",
                         k, n, title.str().c_str(), lh, r.angle_deg, refl,
-                        split ? "outgoing wave" : "total left", r.steps);
+                        refm ? (down ? "against the pure-DEM reference" : "against the pure-FE reference")
+                             : (split ? "outgoing wave" : "total left"),
+                        r.steps,
+                        refm && r.reference_left > 1e-2 ? " (the reference still holds part of "
+                                                          "the packet: too slow)"
+                                                        : "");
             std::fflush(stdout);
             csv << (w == coupling::WaveType::P ? "P" : "S") << ',' << r.angle_deg << ','
                 << (down ? "dem_to_fem" : "fem_to_dem") << ',' << lh << ',' << refl << ','
-                << r.reflected_total << ',' << (split ? "outgoing" : "total") << ',' << ang << ','
-                << r.steps << '\n';
+                << r.reflected_total << ',' << measure << ',' << ang << ',' << r.steps << ','
+                << r.reflected_split << ',' << r.reflected_reference << ',' << r.reference_left
+                << '\n';
             series.back().second.push_back({lh, refl});
             worst_any = std::max(worst_any, refl);
             if (lh >= 4)

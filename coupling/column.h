@@ -162,6 +162,7 @@ namespace coupling
         for (std::size_t k = 0; k < dem.e.size(); ++k)
           dem.e.x[k] += dem.e.dx[k], dem.e.y[k] += dem.e.dy[k], dem.e.theta[k] += dem.e.dtheta[k];
         dem.compute_forces();
+        hs->forces_changed();
       }
       if (v0)
         for (std::size_t k = 0; k < dem.e.size(); ++k)

@@ -225,10 +225,12 @@ namespace coupling
     if (solver_->info() != Eigen::Success)
       throw std::runtime_error("coupling::Handshake: the multiplier matrix is singular (an "
                                "overlap FE node without DEM elements near it?)");
-    gather_pad_forces(); // of the forces s.setup() computed: the first step's first kick
+    gather_pad_forces(false); // of the forces s.setup() computed: the first step's first kick
   }
 
-  void Handshake::gather_pad_forces()
+  void Handshake::forces_changed() { gather_pad_forces(false); }
+
+  void Handshake::gather_pad_forces(bool book_work)
   {
     if (pads_.empty())
       return;
@@ -240,7 +242,8 @@ namespace coupling
       const double fx = s_.e.fx[pd.k], fy = s_.e.fy[pd.k], tq = s_.e.torque[pd.k];
       // their work on the FE over the last drift (trapezoid, as the DEM books
       // the pads' work on it as external: the two cancel in a coupled balance)
-      pad_work_ += 0.5 * ((pad_fx_[m] + fx) * s_.e.dx[pd.k] + (pad_fy_[m] + fy) * s_.e.dy[pd.k]);
+      if (book_work)
+        pad_work_ += 0.5 * ((pad_fx_[m] + fx) * s_.e.dx[pd.k] + (pad_fy_[m] + fy) * s_.e.dy[pd.k]);
       pad_fx_[m] = fx, pad_fy_[m] = fy;
       for (int a = 0; a < 4; ++a)
       {
@@ -330,7 +333,7 @@ namespace coupling
     // has not stepped since (the projection of initial velocities)
     if (s_.step_count != pad_step_)
     {
-      gather_pad_forces();
+      gather_pad_forces(true);
       kick_pad_reactions();
     }
     // scratch kept between steps: nothing is allocated once the sizes are set

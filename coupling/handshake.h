@@ -105,6 +105,9 @@ namespace coupling
     /// put on them are the FE's (N^T f, the torque through the FE rotation):
     /// without them the weighted DEM is not conservative and leaks momentum.
     void kick_pad_reactions();
+    /// The DEM's forces were recomputed outside a step (a set-up that moves the
+    /// elements after the handshake was built): re-read the pads' reactions.
+    void forces_changed();
 
   private:
     /// g = B v_fe - C v_dem for one component (vfe: per FE local entry).
@@ -151,7 +154,7 @@ namespace coupling
     std::vector<double> pad_fx_, pad_fy_; ///< per pad, for the work
     double pad_work_ = 0.0;
     std::size_t pad_step_ = 0; ///< the DEM step of pad_force_
-    void gather_pad_forces();
+    void gather_pad_forces(bool book_work);
     /// bt = B^T lam per multiplier node; dem(k, (C^T lam)_k) per band element
     template <typename DemShare>
     void transpose(const Eigen::VectorXd &lam, std::vector<double> &bt, DemShare &&dem) const;

@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <stdexcept>
 
 namespace coupling
 {
@@ -154,10 +156,153 @@ namespace coupling
     const double e0 = side_energy();
     // until the envelope centre is 3 sigma beyond the band (at the Y speed cw cs)
     const double t1 = (6 * sig + (y_b - y_a)) / (cw * cs);
-    while (c.dem.time < t1)
+
+    // The reference of the incident side's model alone (wc.reference): DEM -> FE,
+    // the same lattice continued down through the band and the FE block (rows on
+    // the same positions: the coupled DEM's first pad row lies an even number of
+    // rows above y = 0); FE -> DEM, the same uniform mesh continued up through
+    // the band and the DEM region (its nodes below the band are the coupled
+    // FE's). Same packet, same steps. Whatever the coupled incident side holds
+    // beyond the reference is what the band sent back; the incident model's own
+    // dispersion (slow short waves, the FE's lagging tail) is in both and cancels.
+    std::unique_ptr<dem::System> rdem;
+    std::unique_ptr<fem::Block> rfe;
+    std::size_t offset = 0; // coupled DEM element k is reference element k + offset
+    if (wc.reference && dem_to_fem)
+    {
+      rdem = std::make_unique<dem::System>();
+      dem::System &ref = *rdem;
+      ref.material = c.dem.material;
+      ref.prm = c.dem.prm;
+      const dem::HexGeometry g(c.d, c.mat.density);
+      const double y0 = y_a - static_cast<double>(c.pad_rows) * row;
+      const auto below = static_cast<std::size_t>(std::lround(y0 / row));
+      const std::size_t rows = below + c.dem_rows + c.pad_rows;
+      ref.box = dem::periodic_box(c.nx, rows, c.d, true, false);
+      dem::add_hex_block(ref.e, c.nx, rows, 0.0, y0 - static_cast<double>(below) * row, g,
+                         dem::Origin::lower);
+      dem::link_neighbours(ref.e, ref.p, ref.box, g);
+      ref.setup();
+      if (ref.dt() != c.dem.dt())
+        throw std::logic_error("coupling::run_wave_case: the reference DEM's time step differs");
+      offset = below * c.nx; // add_hex_block fills row by row from the bottom
+      for (std::size_t k = 0; k < c.dem.e.size(); ++k)
+      {
+        double ex = ref.e.x[k + offset] - x_ref[k], ey = ref.e.y[k + offset] - y_ref[k];
+        ref.box.nearest_image(ex, ey);
+        if (std::hypot(ex, ey) > 1e-6 * c.d)
+          throw std::logic_error("coupling::run_wave_case: the reference lattice does not "
+                                 "continue the coupled DEM's");
+      }
+      for (std::size_t k = 0; k < ref.e.size(); ++k)
+      {
+        const dealii::Point<2> X(ref.e.x[k], ref.e.y[k]);
+        const auto u = ufield(X), v = vfield(X);
+        // as Column::build does: the displacement as the last drift's
+        ref.e.dx[k] = u[0], ref.e.dy[k] = u[1], ref.e.dtheta[k] = curl(ufield, X);
+        ref.e.x[k] += u[0], ref.e.y[k] += u[1], ref.e.theta[k] += ref.e.dtheta[k];
+        ref.e.vx[k] = v[0], ref.e.vy[k] = v[1], ref.e.omega[k] = curl(vfield, X);
+      }
+      ref.compute_forces();
+    }
+    else if (wc.reference)
+    {
+      if (c.growth != 1.0)
+        throw std::logic_error("coupling::run_wave_case: the FE reference needs a uniform mesh");
+      fem::MeshParameters mp;
+      const auto up = static_cast<std::size_t>(std::ceil(c.dem_rows * row / h));
+      mp.length = c.length(), mp.height = (c.fe_rows + up) * h, mp.face_size = 2 * c.d;
+      mp.face_height = h, mp.growth_ratio = 1.0, mp.max_size = 8 * row; // as Column
+      mp.fine_face = fem::FineFace::none, mp.periodic = true;
+      fem::FEMParameters fp;
+      fp.plane_state = c.ps;
+      fp.time_step = c.dem.dt();
+      rfe = std::make_unique<fem::Block>(MPI_COMM_WORLD, c.mat, fp, mp);
+      rfe->set_initial(ufield, vfield);
+      rfe->initialize();
+    }
+    // FE -> DEM: the reference's entries by the coupled entries' positions
+    std::vector<std::pair<unsigned int, unsigned int>> fe_pairs; // (coupled, reference)
+    if (rfe)
+    {
+      std::map<std::array<long, 3>, unsigned int> at;
+      const double key = 1e-3 * c.d;
+      for_each_fe_entry(*rfe,
+                        [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
+                        {
+                          if (x[1] <= y_a - 2 * row)
+                            at[{std::lround(x[0] / key), std::lround(x[1] / key), long(cc)}] = li;
+                        });
+      for_each_fe_entry(*c.fe,
+                        [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
+                        {
+                          if (x[1] > y_a - 2 * row)
+                            return;
+                          const auto it = at.find({std::lround(x[0] / key), std::lround(x[1] / key), long(cc)});
+                          if (it == at.end())
+                            throw std::logic_error("coupling::run_wave_case: an FE node of the "
+                                                   "coupled block is not in the reference");
+                          fe_pairs.emplace_back(li, it->second);
+                        });
+    }
+    // 2 x kinetic energy on the incident side: of the reference alone, and of
+    // the coupled velocities minus the reference's
+    auto reference_energies = [&](double &ref_side, double &diff)
+    {
+      double kr = 0, kd = 0;
+      if (rdem)
+      {
+        const auto &e = c.dem.e, &r = rdem->e;
+        for (std::size_t k = 0; k < e.size(); ++k)
+          if (e.weight[k] == 1.0 && y_ref[k] > y_b + 2 * row)
+          {
+            const std::size_t q = k + offset;
+            const double dvx = e.vx[k] - r.vx[q], dvy = e.vy[k] - r.vy[q], dom = e.omega[k] - r.omega[q];
+            kd += 0.5 * r.mass[q] * (dvx * dvx + dvy * dvy) + 0.5 * r.inertia[q] * dom * dom;
+            kr += 0.5 * r.mass[q] * (r.vx[q] * r.vx[q] + r.vy[q] * r.vy[q]) +
+                  0.5 * r.inertia[q] * r.omega[q] * r.omega[q];
+          }
+      }
+      else
+      {
+        const auto &v = c.fe->velocity(), &vr = rfe->velocity(), &m = c.fe->lumped_mass();
+        for (const auto &[li, lr] : fe_pairs)
+        {
+          const double dv = v.local_element(li) - vr.local_element(lr);
+          kd += 0.5 * m.local_element(li) * dv * dv * c.d;
+          kr += 0.5 * m.local_element(li) * vr.local_element(lr) * vr.local_element(lr) * c.d;
+        }
+      }
+      ref_side = 2 * kr, diff = 2 * kd;
+    };
+    auto step_both = [&]()
+    {
       c.hs->step();
+      if (rdem)
+        rdem->step();
+      if (rfe)
+        rfe->step();
+    };
+    while (c.dem.time < t1)
+      step_both();
     res.reflected_split = angle_deg == 0.0 ? away_energy() / e0 : -1.0;
     res.reflected_total = side_energy() / e0;
+    if (rdem || rfe)
+    {
+      // short waves travel slower than cw (lattice and mesh dispersion): go on
+      // until the reference has carried 99 % of the packet off the incident side,
+      // at most to 2.5 t1 (the far faces' echoes need longer)
+      double ref_side = 0, diff = 0;
+      reference_energies(ref_side, diff);
+      while (ref_side > 1e-2 * e0 && c.dem.time < 2.5 * t1)
+      {
+        for (int i = 0; i < 10; ++i)
+          step_both();
+        reference_energies(ref_side, diff);
+      }
+      res.reflected_reference = diff / e0;
+      res.reference_left = ref_side / e0;
+    }
     res.steps = c.dem.step_count;
     return res;
   }

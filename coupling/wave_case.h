@@ -12,7 +12,17 @@
 //                    1.4e-2 at lambda = 4 h);
 //   reflected_split: normal incidence only, the wave running away from the band,
 //                    from a 1-D split of the row-averaged field into up- and
-//                    down-going waves, (v -+ c du/dy) / 2 (-1 when not computed).
+//                    down-going waves, (v -+ c du/dy) / 2 (-1 when not computed);
+//   reflected_reference: any incidence and wavelength: 2 x the kinetic energy of
+//                    the coupled velocities minus those of a reference of the
+//                    incident side's model alone (DEM -> FE: the same lattice
+//                    continued through band and FE; FE -> DEM: the same uniform
+//                    mesh continued through band and DEM), same packet, same
+//                    steps, on the incident side, against that side's energy at
+//                    the start (-1 when not run), taken once the reference has
+//                    carried 99 % of the packet off that side (at most 2.5 x the
+//                    continuum transit time; reference_left says what remained).
+//                    The reference's own dispersion is in both runs and cancels.
 // h is the FE cell height in the band (d sqrt(3)).
 #pragma once
 
@@ -41,12 +51,19 @@ namespace coupling
     double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
     std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)
     WeightShape shape = WeightShape::linear;
+    /// also run the pure-DEM (DEM -> FE) or pure-FE (FE -> DEM) reference
+    /// (reflected_reference)
+    bool reference = true;
   };
 
   struct WaveResult
   {
     double angle_deg = 0, lambda_over_h = 0;
     double reflected_total = 0, reflected_split = -1;
+    double reflected_reference = -1; ///< against the reference of the incident model
+    /// the reference's own energy still on the incident side when
+    /// reflected_reference was taken (<= 1e-2 unless the packet is too slow)
+    double reference_left = -1;
     std::size_t steps = 0;
   };
 

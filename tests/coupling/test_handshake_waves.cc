@@ -152,62 +152,77 @@ TEST(HandshakeWaves, FineDampingSparesLongWaves)
 // E of width 1.2 lambda in Y times a plane wave whose X wavenumber fits the
 // periodic column (kx = 2 pi / L, the angle follows from L and lambda), p the
 // polarisation (along k for P, across it for S). DEM elements turn with the
-// material rotation. Reflected: the energy left on the incident side (2 x
-// kinetic) once the packet has passed, against the packet's energy there at
-// the start.
+// material rotation. Reflected: the coupled incident side's velocities minus
+// those of a reference of the incident model alone (pure DEM, or pure FE, the
+// same packet and steps), 2 x kinetic, against the packet's energy there at the
+// start (coupling/wave_case.h); the incident model's own dispersion cancels.
 namespace
 {
-  double packet_reflection(Wave wave, bool dem_to_fem, double lambda_over_h, double angle_deg,
-                           double &angle_out, double *directional = nullptr)
+  coupling::WaveResult packet(Wave wave, bool dem_to_fem, double lambda_over_h, double angle_deg,
+                              double fine_damping)
   {
     coupling::WaveCase wc;
     wc.wave = wave == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
     wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lambda_over_h, wc.angle_deg = angle_deg;
-    const coupling::WaveResult r = coupling::run_wave_case(wc);
-    angle_out = r.angle_deg;
-    if (directional)
-      *directional = r.reflected_split;
-    return r.reflected_total;
+    wc.fine_damping = fine_damping;
+    return coupling::run_wave_case(wc);
   }
 } // namespace
 
-// Measured (plane strain), energy left on the incident side:
-//   lambda = 8 h: normal 7.6e-5 .. 2.7e-4; 30 deg: P 8.4e-4 (DEM -> FE), 1.5e-3 (FE -> DEM),
-//                 S 4.7e-4 (DEM -> FE), 8.6e-4 (FE -> DEM)
-//   lambda = 4 h: normal 1.0e-3 .. 1.4e-2; 30 deg: 1.8e-2 .. 4.5e-2
-// That includes the FE's own dispersive tail lagging behind (a pure FE column
-// leaves 1.4e-2 at 4 h: BaselinePureFe). At normal incidence a 1-D split of the
-// row-averaged field into up- and down-going waves, (v -+ c du/dy) / 2, gives
-// the reflected wave alone: 4 h 1.0e-3 .. 4.0e-3, 8 h 7.4e-5 .. 2.3e-4. Both gates
-// are asserted on it; the oblique cases print KNOWN GAP (their split is not done).
+// Measured (plane strain, band of 4 FE cells, fine damping 1e9 1/s), against
+// the reference:
+//   DEM -> FE: 4 h: P 1.2e-4 (0 deg), 8.5e-3 (30 deg); S 3.0e-3, 2.6e-3
+//              8 h: P 1.5e-5, 8.6e-5; S 7.8e-5, 7.3e-5
+//   FE -> DEM: 4 h <= 1.2e-3, 8 h <= 1.1e-4 (damping on or off)
+// Undamped, P at 30 deg and 4 h reflects 1.32e-2 (above the 1 % gate; the
+// damping takes the fine part the band's weight gradient sends back). The
+// older measures overstated: the energy left on the incident side (total)
+// carried the incident model's own dispersive tail (4.5e-2 at 4 h, FE -> DEM,
+// 30 deg), and the 1-D split of the row averages the DEM's (1.0e-3 for P, 4 h,
+// DEM -> FE, where the reference gives 1.2e-4); both are printed alongside.
 TEST(HandshakeWaves, NarrowBandPacketsNormalAndObliqueIncidence)
 {
-  std::printf("wave dir         angle  lambda/h  reflected\n");
+  std::printf("wave dir         angle  lambda/h  reflected (reference)  [total left, 1-D split]\n");
   for (Wave wave : {Wave::P, Wave::S})
     for (bool down : {true, false})
       for (double ang : {0.0, 30.0})
         for (double lh : {4.0, 8.0})
         {
-          double a = 0, dir = -1;
-          const double r = packet_reflection(wave, down, lh, ang, a, &dir);
-          std::printf("%s    %s  %5.1f  %6.1f    %.3g", wave == Wave::P ? "P" : "S",
-                      down ? "dem_to_fem" : "fem_to_dem", a, lh, r);
-          if (dir >= 0)
-            std::printf("   (wave running away from the band only: %.3g)", dir);
-          std::printf("\n");
+          const coupling::WaveResult r = packet(wave, down, lh, ang, 1e9);
+          std::printf("%s    %s  %5.1f  %6.1f    %.3g  [%.3g, %.3g]\n", wave == Wave::P ? "P" : "S",
+                      down ? "dem_to_fem" : "fem_to_dem", r.angle_deg, lh, r.reflected_reference,
+                      r.reflected_total, r.reflected_split);
           // the issue's gates: < 1 % at lambda >= 4 h, < 0.1 % at >= 8 h
-          // (normal incidence: the wave running away from the band, which leaves out
-          // the FE's own dispersive tail that lags behind in the incident direction)
-          const double gate = lh >= 8 ? 1e-3 : 1e-2;
-          if (ang == 0.0)
-            EXPECT_LT(dir, gate);
-          else if (std::getenv("FDC_KNOWN_GAPS"))
-            EXPECT_LT(r, gate);
-          else if (r >= gate)
-            std::printf("KNOWN GAP: reflection %.3g above the gate %.3g (oblique: total energy "
-                        "left, tail included)\n",
-                        r, gate);
+          EXPECT_LT(r.reflected_reference, lh >= 8 ? 1e-3 : 1e-2);
+          EXPECT_GE(r.reflected_reference, 0.0);
+          // the reference carried the packet off the incident side (the measure holds)
+          EXPECT_LT(r.reference_left, 1e-2);
         }
+}
+
+// The issue's high-frequency burst: a DEM packet of lambda <= 1.5 h (2.6 d),
+// which the mesh cannot carry, must return < 2 % of its energy into the DEM.
+// KNOWN GAP: it returns far more. Measured (normal incidence, reference
+// measure at 2.5 transit times, band of 4 cells): S at 1.5 h 0.90 undamped,
+// 0.15 at 1e9 1/s; P at 1.5 h 5.0e-2, 1.7e-2. The kinetic-energy measure is
+// itself uncertain this close to the lattice's cut-off (slow packets: the
+// reference still holds 2-13 % of them; near 1 h the kinetic share of the
+// energy is no longer one half). Printed, and asserted only as a regression
+// bound on the damped S case (it must not get worse than measured).
+TEST(HandshakeWaves, HighFrequencyBurstKnownGap)
+{
+  const coupling::WaveResult s0 = packet(Wave::S, true, 1.5, 0.0, 0.0);
+  const coupling::WaveResult s9 = packet(Wave::S, true, 1.5, 0.0, 1e9);
+  const coupling::WaveResult p9 = packet(Wave::P, true, 1.5, 0.0, 1e9);
+  std::printf("KNOWN GAP high-frequency burst (1.5 h, DEM -> FE) returns: S %.3g undamped, %.3g at "
+              "1e9 1/s; P %.3g at 1e9 1/s (the issue asks < 2e-2); reference left %.3g / %.3g\n",
+              s0.reflected_reference, s9.reflected_reference, p9.reflected_reference,
+              s9.reference_left, p9.reference_left);
+  // the damping takes most of what the band sends back
+  EXPECT_LT(s9.reflected_reference, 0.5 * s0.reflected_reference);
+  EXPECT_LT(s9.reflected_reference, 0.2); // measured 0.15
+  if (std::getenv("FDC_KNOWN_GAPS"))
+    EXPECT_LT(s9.reflected_reference, 2e-2);
 }
 
 // Diagnostic (FDC_BASELINE=1): the same FE -> DEM packets in a pure FE column
