@@ -275,12 +275,13 @@ namespace coupling
                              int c, Eigen::VectorXd &g) const
   {
     g.setZero(static_cast<int>(nodes_.size()));
-    for (const auto &b : band_)
+    for (std::size_t i = 0; i < band_.size(); ++i)
     {
+      const BandElement &b = band_[i];
       double vf = 0;
       for (int a = 0; a < 4; ++a)
         vf += b.phi[a] * vfe[nodes_[b.node[a]].dof[c]];
-      const double mis = b.q * (vf - vdem[b.k]);
+      const double mis = b.q * (vf - vdem[i]);
       for (int a = 0; a < 4; ++a)
         g[b.node[a]] += b.phi[a] * mis;
     }
@@ -292,7 +293,6 @@ namespace coupling
     const fem::Vec &v = fe_.velocity();
     const unsigned int nl = v.locally_owned_size();
     vfe.resize(nl);
-    vdx = s_.e.vx, vdy = s_.e.vy;
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     const fem::Vec &f = fe_.net_force();
     const fem::Vec &m = fe_.lumped_mass();
@@ -304,9 +304,15 @@ namespace coupling
         fi += pad_force_[i] / t;
       vfe[i] = v.local_element(i) + (h > 0 && m.local_element(i) > 0 ? h * fi / m.local_element(i) : 0.0);
     }
-    if (h > 0)
-      for (std::size_t k = 0; k < s_.e.size(); ++k)
-        vdx[k] += h * s_.e.fx[k] * s_.e.inv_mass[k], vdy[k] += h * s_.e.fy[k] * s_.e.inv_mass[k];
+    // the band's elements only (indexed as band_)
+    vdx.resize(band_.size());
+    vdy.resize(band_.size());
+    for (std::size_t i = 0; i < band_.size(); ++i)
+    {
+      const std::size_t k = band_[i].k;
+      vdx[i] = s_.e.vx[k] + h * s_.e.fx[k] * s_.e.inv_mass[k];
+      vdy[i] = s_.e.vy[k] + h * s_.e.fy[k] * s_.e.inv_mass[k];
+    }
   }
 
   template <typename DemShare>
@@ -364,18 +370,19 @@ namespace coupling
     // on the constrained (half-step) velocities and, by the same change, on the
     // integer-step ones the next half kick starts from
     const double dt = s_.dt();
-    for (const auto &b : band_)
+    for (std::size_t i = 0; i < band_.size(); ++i)
     {
+      const BandElement &b = band_[i];
       const std::size_t k = b.k;
       double ux = 0, uy = 0;
       for (int a = 0; a < 4; ++a)
         ux += b.phi[a] * vfe[nodes_[b.node[a]].dof[0]], uy += b.phi[a] * vfe[nodes_[b.node[a]].dof[1]];
       const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
-      const double dx = -f * (vdx[k] - ux), dy = -f * (vdy[k] - uy);
+      const double dx = -f * (vdx[i] - ux), dy = -f * (vdy[i] - uy);
       const double m = s_.e.mass[k];
-      damping_work_ += 0.5 * m * (vdx[k] * vdx[k] + vdy[k] * vdy[k]) -
-                       0.5 * m * ((vdx[k] + dx) * (vdx[k] + dx) + (vdy[k] + dy) * (vdy[k] + dy));
-      vdx[k] += dx, vdy[k] += dy;
+      damping_work_ += 0.5 * m * (vdx[i] * vdx[i] + vdy[i] * vdy[i]) -
+                       0.5 * m * ((vdx[i] + dx) * (vdx[i] + dx) + (vdy[i] + dy) * (vdy[i] + dy));
+      vdx[i] += dx, vdy[i] += dy;
       s_.e.vx[k] += dx, s_.e.vy[k] += dy;
       // the momentum the element lost goes to the FE nodes of its cell (shares
       // N_n, which sum to 1): the damping is internal, momentum is conserved
@@ -422,9 +429,9 @@ namespace coupling
     for (int c = 0; c < 2; ++c)
     {
       const std::vector<double> &fd = c == 0 ? s_.e.fx : s_.e.fy;
-      std::vector<double> ad(s_.e.size());
-      for (std::size_t k = 0; k < ad.size(); ++k)
-        ad[k] = fd[k] * s_.e.inv_mass[k];
+      std::vector<double> ad(band_.size());
+      for (std::size_t i = 0; i < band_.size(); ++i)
+        ad[i] = fd[band_[i].k] * s_.e.inv_mass[band_[i].k];
       Eigen::VectorXd g;
       constraint(afe, ad, c, g);
       const Eigen::VectorXd lam = solver_->solve(-g);

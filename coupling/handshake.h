@@ -110,10 +110,14 @@ namespace coupling
     void forces_changed();
 
   private:
-    /// g = B v_fe - C v_dem for one component (vfe: per FE local entry).
+    /// g = B v_fe - C v_dem for one component (vfe: per FE local entry; vdem:
+    /// per band element, in the order of band_).
     void constraint(const std::vector<double> &vfe, const std::vector<double> &vdem, int c,
                     Eigen::VectorXd &g) const;
-    /// The velocities the constraint acts on (v, or v + dt/2 a).
+    /// The velocities the constraint acts on (v, or v + dt/2 a): FE per local
+    /// entry, DEM per band element (only those: the band is a thin slice of the
+    /// DEM; copying all elements took the quick scene's coupling share from
+    /// 10.8 % to 11.6 %, same results).
     void constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
                                 std::vector<double> &vdy) const;
 

@@ -10,14 +10,16 @@ namespace coupling
   {
     /// DEM-only material between each surface's extreme valley and its band, m
     double dem_layer = 20e-6;
-    unsigned int overlap_cells = 2; ///< FE cell rows in each band (2 DEM rows each)
+    /// FE cell rows in each band (2 DEM rows each). 4: with the fine damping
+    /// below, the wave gates hold at 30 deg and 4 h (8.5e-3); 2 cells reflect
+    /// 3.5e-2 there (wave_test, docs/coupling.md)
+    unsigned int overlap_cells = 4;
     WeightShape shape = WeightShape::linear;
-    /// Handshake::fine_damping, 1/s. Undamped (0), the sliding scene grew a mode on
-    /// the band's FE-end row (DEM weight 0.016): 9 -> 1300 m/s between 4 and 10 um
-    /// of slide of the quick scene. 1e9 held it over 40 um of the quick scene
-    /// (100 um high) and costs a long wave (9 h) 1.4e-4..6.8e-4 of its energy; at
-    /// 220 um height it did not (2 of 3 runs unstable), 1e10 did, at 1.4e-3..6.0e-3
-    /// of a long wave (above the 1e-3): no rate meets both (docs/coupling.md).
+    /// Handshake::fine_damping, 1/s: takes the fine part of the waves the band
+    /// would send back (P at 30 deg, 4 h: 1.3e-2 -> 8.5e-3) and costs a long
+    /// wave (9 h) 1.4e-4..6.8e-4 of its energy. Not needed for stability any more:
+    /// until the band's volumetric forces carried the element weights, a mode of
+    /// the band's FE-end row grew without it (docs/coupling.md).
     double fine_damping = 1e9;
     double growth_ratio = 1.2;  ///< FE cell height growth away from the band
     double max_cell = 16e-6;    ///< cap of the FE cell height, m

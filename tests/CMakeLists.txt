@@ -96,7 +96,7 @@ fdc_bad_slide(odd_length "Scene/Length" "--set;Scene/Length=62e-6")
 fdc_bad_slide(max_cell "Coupling/FE max cell size" "--set;Coupling/FE max cell size=1e-6")
 
 # Issue 6: coupled_slide with Model = coupled (the default of slide_quick.prm)
-set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
+set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Coupling/Overlap cells=2;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
 add_test(NAME coupled_slide_coupled_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled
     "-DARGS=${COUPLED_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"

@@ -39,13 +39,13 @@ namespace app
                         "Height of each overlap band in FE cell rows (each 2 DEM rows = d sqrt(3) "
                         "high), count 1..64.");
       prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
-                        "FE weight across the band: linear (default) or cosine. Cosine was "
-                        "unstable in the coupled vibration test (docs/coupling.md).");
+                        "FE weight across the band: linear (default) or cosine. Linear passes the "
+                        "patch test exactly and reflects less (docs/coupling.md).");
       prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
                         "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
-                        "0 = off). Needed: undamped, a mode on the band's FE-end row grew "
-                        "without bound in the quick sliding scene; 1e9 held it and costs a long "
-                        "wave < 1e-3 of its energy (docs/coupling.md).");
+                        "0 = off). It absorbs the fine part of the waves the band would send back "
+                        "(1e9: the wave gates hold at 30 deg, 4 h) and costs a long wave < 1e-3 of "
+                        "its energy; the coupling is stable without it (docs/coupling.md).");
       prm.declare_entry("FE growth ratio", num(c.growth_ratio), Patterns::Double(1, 4),
                         "Ratio of successive FE cell heights away from the band, 1..4.");
       prm.declare_entry("FE max cell size", num(c.max_cell), Patterns::Double(0),
