@@ -24,8 +24,21 @@ A study file is in deal.II ParameterHandler syntax:
       set Y = wall_s, mean_cof_last_third            # one panel per key
       set Type = lines                               # lines | map (stable / unstable over X, Y)
                                                      # | pareto (error of Y[0] against X)
-      set Reference = v000                           # pareto: the reference variant; adds
-                                                     #   <Y>_rel_error columns
+      set Reference = v000                           # the reference variant: adds
+                                                     #   <Y>_rel_error columns and the curve
+                                                     #   distance (below)
+      set Curve = timeseries.csv: sliding_distance_m, cof_window_mean
+                                                     # with a Reference: each variant's curve
+                                                     #   (FILE in its directory: X, Y columns)
+                                                     #   against the reference's, as
+                                                     #   curve_rms_distance (RMS of the Y
+                                                     #   difference over the reference's X in
+                                                     #   the common range, the variant linearly
+                                                     #   interpolated) and curve_rms_distance_rel
+                                                     #   (over the reference's RMS Y); default
+                                                     #   per app: coupled_slide the COF window
+                                                     #   mean over sliding distance,
+                                                     #   specimen_test stress over strain
       set Log y = false                              # lines: logarithmic Y axis
     end
 
@@ -127,8 +140,82 @@ def read_study(path):
         "y": [y.strip() for y in chart.get("Y", "wall_s").split(",") if y.strip()],
         "type": chart.get("Type", "lines"),
         "reference": chart.get("Reference", ""),
+        "curve": parse_curve(chart.get("Curve", DEFAULT_CURVES.get(app, "")), path),
         "log_y": chart.get("Log y", "false") == "true",
     }
+
+
+DEFAULT_CURVES = {
+    "coupled_slide": "timeseries.csv: sliding_distance_m, cof_window_mean",
+    "specimen_test": "stress_strain.csv: strain, stress_Pa",
+}
+
+
+def parse_curve(text, path):
+    """'FILE: X, Y' -> (FILE, X, Y), or None for an empty text."""
+    if not text.strip():
+        return None
+    m = re.match(r"\s*([^:]+?)\s*:\s*([^,]+?)\s*,\s*(\S+)\s*$", text)
+    if not m:
+        sys.exit(f"{path}: Chart/Curve must read FILE: X column, Y column (got '{text}')")
+    return m.group(1), m.group(2), m.group(3)
+
+
+def read_curve(directory, curve):
+    """[(x, y)] of a variant's curve file, sorted by x, one point per x; None if missing."""
+    f, xc, yc = curve
+    path = os.path.join(directory, f)
+    if not os.path.isfile(path):
+        return None
+    with open(path) as fh:
+        rd = csv.DictReader(fh)
+        if xc not in (rd.fieldnames or []) or yc not in (rd.fieldnames or []):
+            sys.exit(f"{path}: no column '{xc}' or '{yc}' (Chart/Curve)")
+        pts = [(number(r[xc]), number(r[yc])) for r in rd]
+    last = {}  # one point per x: the last written (a run's first rows may share x = 0)
+    for x, y in pts:
+        if x is not None and y is not None:
+            last[x] = y
+    return sorted(last.items())
+
+
+def curve_distance(ref, cur):
+    """(RMS of cur - ref over ref's x within the common range, RMS of ref there), cur
+    interpolated linearly; None if fewer than two common points."""
+    if not ref or not cur or len(cur) < 2:
+        return None
+    lo, hi = max(ref[0][0], cur[0][0]), min(ref[-1][0], cur[-1][0])
+    xs = [c[0] for c in cur]
+    import bisect
+    d2 = r2 = 0.0
+    n = 0
+    for x, yr in ref:
+        if x < lo or x > hi:
+            continue
+        j = min(max(bisect.bisect_left(xs, x), 1), len(cur) - 1)
+        (x0, y0), (x1, y1) = cur[j - 1], cur[j]
+        y = y1 if x == x1 else (y0 if x == x0 or x1 == x0 else y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+        d2 += (y - yr) ** 2
+        r2 += yr ** 2
+        n += 1
+    if n < 2:
+        return None
+    return (d2 / n) ** 0.5, (r2 / n) ** 0.5
+
+
+def add_curve_distances(study, rows, out):
+    """Chart/Curve with a Reference: curve_rms_distance(_rel) per variant."""
+    if not study["curve"]:
+        return
+    ref = read_curve(os.path.join(out, study["reference"]), study["curve"])
+    if ref is None:
+        print(f"  (no curve distance: {study['reference']} has no {study['curve'][0]})")
+        return
+    for r in rows:
+        dist = curve_distance(ref, read_curve(os.path.join(out, r["variant"]), study["curve"]))
+        if dist is not None:
+            r["curve_rms_distance"] = dist[0]
+            r["curve_rms_distance_rel"] = dist[0] / dist[1] if dist[1] > 0 else float("nan")
 
 
 def variants(study):
@@ -358,6 +445,7 @@ def main():
         return 0
     if study["reference"]:
         add_errors(study, rows)
+        add_curve_distances(study, rows, out)
     keys = []
     for r in rows:
         keys += [k for k in r if k not in keys]
