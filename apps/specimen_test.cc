@@ -127,6 +127,10 @@ namespace
                 s.hardening_modulus / 1e6, s.equivalent_hardening_modulus / 1e6,
                 s.plastic_lateral_ratio, s.energy_balance_error, s.elements, measured_on, s.steps,
                 s.wall_s, s.element_steps_per_s, unit);
+    if (s.j2_rms_distance >= 0)
+      std::printf("  stress-strain curve vs the analytical J2 curve: RMS distance %.3g sigma_y "
+                  "(j2_curve_rms_distance)\n",
+                  s.j2_rms_distance);
   }
 
   int fe_specimen(const dem::Material &mat, const dem::DEMParameters &dem_prm,

@@ -1,6 +1,7 @@
 #include "specimen.h"
 
 #include "fragments.h"
+#include "j2_curve.h"
 #include "json.h"
 
 #include <algorithm>
@@ -279,6 +280,31 @@ namespace dem
     return res;
   }
 
+  double j2_rms_distance(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps)
+  {
+    if (!mat.plasticity || !mat.hardening_table.empty() || rows.size() < 2 ||
+        !(mat.yield_stress > 0))
+      return -1.0;
+    double emax = 0;
+    for (const auto &r : rows)
+      emax = std::max(emax, std::abs(r.strain));
+    if (!(emax > 0))
+      return -1.0;
+    const std::vector<SpecimenRow> ref = j2_curve(mat, ps == PlaneState::plane_strain, emax);
+    const double n = static_cast<double>(ref.size() - 1); // uniform in strain from 0 to emax
+    double d2 = 0;
+    for (const auto &r : rows)
+    {
+      const double e = std::abs(r.strain), u = e / emax * n;
+      const std::size_t i = std::min(static_cast<std::size_t>(u), ref.size() - 2);
+      const double t = u - static_cast<double>(i);
+      const double sref = (1 - t) * ref[i].stress + t * ref[i + 1].stress;
+      const double d = (r.stress - (r.strain < 0 ? -sref : sref)) / mat.yield_stress;
+      d2 += d * d;
+    }
+    return std::sqrt(d2 / static_cast<double>(rows.size()));
+  }
+
   void fit_specimen(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps,
                     SpecimenSummary &s)
   {
@@ -341,6 +367,7 @@ namespace dem
     s.max_work = maxw;
     s.energy_balance_error =
         rows.empty() || maxw == 0 ? 0 : std::abs(rows.back().energy.balance()) / maxw;
+    s.j2_rms_distance = j2_rms_distance(rows, mat, ps);
   }
 
   std::string specimen_csv(const std::vector<SpecimenRow> &rows)
@@ -385,6 +412,7 @@ namespace dem
         .num("true_section_hardening_modulus_Pa", s.true_section_hardening_modulus)
         .num("plastic_lateral_ratio", s.plastic_lateral_ratio)
         .num("energy_balance_error", s.energy_balance_error)
+        .num("j2_curve_rms_distance", s.j2_rms_distance)
         .num("input_youngs_modulus_Pa", mat.youngs_modulus)
         .num("input_poisson_ratio", mat.poisson_ratio)
         .num("input_yield_stress_Pa", mat.yield_stress)

@@ -64,6 +64,10 @@ namespace dem
            in_plane_poisson_ratio = 0, yield_stress = 0, hardening_modulus = 0,
            equivalent_hardening_modulus = 0, true_section_hardening_modulus = 0,
            plastic_lateral_ratio = 0, energy_balance_error = 0, max_work = 0;
+    /// RMS over the curve's rows of (stress - the analytical J2 curve's) / sigma_y
+    /// (dem/j2_curve.h: small strain, uniaxial stress in the plane; compression
+    /// mirrored); -1 where that curve does not apply (elastic, tabulated hardening)
+    double j2_rms_distance = -1;
     std::size_t elements = 0, pairs = 0, steps = 0;
     double wall_s = 0, element_steps_per_s = 0, time_step = 0, stability_bound = 0;
     // tension to failure
@@ -88,7 +92,12 @@ namespace dem
   run_specimen(const Material &mat, const DEMParameters &dem, const SpecimenParameters &sp,
                const std::function<void(double, const SpecimenRow &)> &progress = {});
 
-  /// Fits E, nu, yield (0.2 % offset) and hardening slopes from the rows.
+  /// RMS distance of the rows' stress-strain curve to the analytical J2 curve, in
+  /// units of sigma_y (SpecimenSummary::j2_rms_distance; -1 where it does not apply).
+  double j2_rms_distance(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps);
+
+  /// Fits E, nu, yield (0.2 % offset) and hardening slopes from the rows, and the
+  /// curve's distance to the analytical J2 curve.
   void fit_specimen(const std::vector<SpecimenRow> &rows, const Material &mat, PlaneState ps,
                     SpecimenSummary &s);
 

@@ -70,6 +70,15 @@ TEST(Tension, PlaneStressMatchesInputMaterial)
   // issue 2, test 8: the true stress the section transmits (force per current width
   // and thickness, mid-height) hardens within 5 % of H
   EXPECT_NEAR(s.true_section_hardening_modulus, m.hardening_modulus, 0.05 * m.hardening_modulus);
+  // the whole curve against the analytical one (issue 7's accuracy measure,
+  // summary.json j2_curve_rms_distance), in sigma_y: measured 5.8e-4 (plane
+  // stress) and 1.8e-3 (plane strain); bound 5e-3, below the 2 % the yield-stress
+  // gate above allows at one point; the J2 curve against itself is 0
+  std::printf("j2_rms_distance: DEM %.3g, J2 %.3g (sigma_y)\n", s.j2_rms_distance,
+              ref.j2_rms_distance);
+  EXPECT_LT(s.j2_rms_distance, 5e-3);
+  EXPECT_GE(s.j2_rms_distance, 0.0);
+  EXPECT_LT(ref.j2_rms_distance, 1e-12);
 }
 
 TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
@@ -95,6 +104,11 @@ TEST(Tension, PlaneStrainMatchesAnalyticalJ2Curve)
               0.05 * ref.hardening_modulus);
   // issue 2, test 8: the plastic lateral ratio in plane-strain tension stays <= 1
   EXPECT_LE(s.plastic_lateral_ratio, 1.0);
+  // the whole curve against the analytical one, as in plane stress
+  std::printf("j2_rms_distance: DEM %.3g, J2 %.3g (sigma_y)\n", s.j2_rms_distance,
+              ref.j2_rms_distance);
+  EXPECT_LT(s.j2_rms_distance, 5e-3);
+  EXPECT_LT(ref.j2_rms_distance, 1e-12);
 }
 
 TEST(Tension, CompressionMatchesTension)
