@@ -58,6 +58,9 @@ def zone_picture(out, h5file, d, summary=None):
     lo = y[origin == 0].max() if np.any(origin == 0) else y.min()
     hi = y[origin == 1].min() if np.any(origin == 1) else y.max()
     ymin, ymax = min(lo, hi) - 12 * d, max(lo, hi) + 12 * d
+    if summary and "overlap_height_m" in summary:
+        # coupled: the DEM is only the layers; show all of it, bands included
+        ymin, ymax = y.min() - d, y.max() + d
     sel = (y > ymin) & (y < ymax)
     # bodies: the pieces holding the first and the last element
     bodies = {piece[0], piece[-1]}
