@@ -44,7 +44,8 @@ A study file is in deal.II ParameterHandler syntax:
 
 Every variant runs as `APP --set Output/Directory=OUT/vNNN --set Entry=value ... BASE`
 and keeps its directory. A variant whose directory holds a summary.json written for the
-same settings (variant.json) is skipped, so an interrupted study resumes. A run that
+same settings and the same app binary (variant.json, with its SHA-256) is skipped, so an
+interrupted study resumes, and a rebuilt app runs the study again. A run that
 fails with a summary.json (the instability detector: "stable": false) counts as a
 result; one that fails without is reported and left to rerun. Writes OUT/study.csv (one
 row per variant: the sweep values, the status and every scalar of summary.json) and
@@ -388,6 +389,13 @@ def main():
     if a.output:
         study["out"] = a.output
     app = os.path.join(a.build, "apps", study["app"])
+    # a variant is complete for these settings and this binary: after a rebuild that
+    # changes the app, the study runs again (results of older code are not reused)
+    app_hash = ""
+    if os.path.isfile(app):
+        import hashlib
+        with open(app, "rb") as f:
+            app_hash = hashlib.sha256(f.read()).hexdigest()
     if not a.dry_run and not os.access(app, os.X_OK):
         sys.exit(f"study: {app} is not built (bash scripts/run_tests.sh builds it)")
     out = study["out"]
@@ -399,7 +407,8 @@ def main():
     t0 = time.time()
     for n, v in enumerate(vs):
         d = os.path.join(out, f"v{n:03d}")
-        settings = {"app": study["app"], "base": study["base"], "fixed": study["fixed"], "sweep": v}
+        settings = {"app": study["app"], "app_sha256": app_hash, "base": study["base"],
+                    "fixed": study["fixed"], "sweep": v}
         summary = os.path.join(d, "summary.json")
         done = False
         if os.path.isfile(summary) and os.path.isfile(os.path.join(d, "variant.json")):
