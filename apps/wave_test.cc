@@ -57,9 +57,10 @@ namespace
     prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
-    prm.declare_entry("Fine damping", "0", Patterns::Double(0, 1e12),
+    prm.declare_entry("Fine damping", "1e9", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
-                      "the band (0 = off; 1e9 is 4 % of the DEM's step rate at d = 1 um).");
+                      "the band, 0..1e12 (0 = off; 1e9, 4 % of the DEM's step rate at d = 1 "
+                      "um, the slide scenes' default: all gated cases pass with it).");
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),

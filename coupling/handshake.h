@@ -4,7 +4,12 @@
 //
 //   weights:     FE mass, internal force and energies x w(y) (fem::Block::set_weight);
 //                DEM masses x the mean of 1 - w over the element's cell, pair
-//                forces x (1 - w) at the pair midpoint (apply_dem_weights)
+//                forces x (1 - w) at the pair midpoint, the element's volumetric
+//                energy and the forces of its P x (1 - w) at its centre
+//                (apply_dem_weights; dem::System's mixed pairs): the weighted DEM's
+//                forces are the gradient of the energy it books
+//   pads:        DEM rows beyond the band's FE end, weight 0, moved with the FE;
+//                the forces the band puts on them go to the FE (kick_pad_reactions)
 //   constraint:  for every overlap FE node n and component c
 //                  g_n = sum_k q_k N_n(X_k) [ (N v_fe)(X_k) - v_k ] = 0,
 //                k the DEM elements in the band, X_k their reference positions,
