@@ -188,6 +188,7 @@ namespace coupling
       }
       pad_fx_.assign(pads_.size(), 0.0);
       pad_fy_.assign(pads_.size(), 0.0);
+      pad_force_.assign(2 * pad_nodes_.size(), 0.0);
       auto &gr = s.groups[static_cast<std::size_t>(pad_group)];
       gr.kind = dem::GroupKind::kinematic;
       gr.fix_x = gr.fix_y = gr.fix_rotation = true;
@@ -235,7 +236,7 @@ namespace coupling
     if (pads_.empty())
       return;
     pad_step_ = s_.step_count;
-    pad_force_.assign(fe_.velocity().locally_owned_size(), 0.0);
+    std::fill(pad_force_.begin(), pad_force_.end(), 0.0);
     for (std::size_t m = 0; m < pads_.size(); ++m)
     {
       const Pad &pd = pads_[m];
@@ -247,27 +248,34 @@ namespace coupling
       pad_fx_[m] = fx, pad_fy_[m] = fy;
       for (int a = 0; a < 4; ++a)
       {
-        const Node &nd = pad_nodes_[pd.node[a]];
         // work f . u(X) + tq rot(X), rot = (du_y/dx - du_x/dy) / 2
-        pad_force_[nd.dof[0]] += pd.phi[a] * fx - 0.5 * pd.gy[a] * tq;
-        pad_force_[nd.dof[1]] += pd.phi[a] * fy + 0.5 * pd.gx[a] * tq;
+        double *fn = &pad_force_[2 * static_cast<std::size_t>(pd.node[a])];
+        fn[0] += pd.phi[a] * fx - 0.5 * pd.gy[a] * tq;
+        fn[1] += pd.phi[a] * fy + 0.5 * pd.gx[a] * tq;
       }
     }
   }
 
+  template <typename Add>
+  void Handshake::add_pad_accelerations(double scale, Add &&add) const
+  {
+    const fem::Vec &m = fe_.lumped_mass();
+    const double t = s_.prm.element_size; // FE masses per unit thickness
+    for (std::size_t n = 0; n < pad_nodes_.size(); ++n)
+      for (int c = 0; c < 2; ++c)
+      {
+        const unsigned int i = pad_nodes_[n].dof[c];
+        if (!fe_.is_prescribed(i)) // a prescribed FE node keeps its velocity
+          add(i, scale * pad_force_[2 * n + static_cast<std::size_t>(c)] / (m.local_element(i) * t));
+      }
+  }
+
   void Handshake::kick_pad_reactions()
   {
-    if (pad_force_.empty())
+    if (pads_.empty())
       return;
     fem::Vec &v = fe_.velocity();
-    const fem::Vec &m = fe_.lumped_mass();
-    const double h = 0.5 * s_.dt() / s_.prm.element_size; // FE masses per unit thickness
-    for (std::size_t i = 0; i < pad_force_.size(); ++i)
-    {
-      const auto li = static_cast<unsigned int>(i);
-      if (pad_force_[i] != 0.0 && !fe_.is_prescribed(li))
-        v.local_element(li) += h * pad_force_[i] / m.local_element(li);
-    }
+    add_pad_accelerations(0.5 * s_.dt(), [&](unsigned int i, double dv) { v.local_element(i) += dv; });
     fe_.velocity_changed();
   }
 
@@ -296,14 +304,11 @@ namespace coupling
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     const fem::Vec &f = fe_.net_force();
     const fem::Vec &m = fe_.lumped_mass();
-    const double t = s_.prm.element_size; // FE masses and forces per unit thickness
     for (unsigned int i = 0; i < nl; ++i)
-    {
-      double fi = f.local_element(i);
-      if (!pad_force_.empty() && !fe_.is_prescribed(i))
-        fi += pad_force_[i] / t;
-      vfe[i] = v.local_element(i) + (h > 0 && m.local_element(i) > 0 ? h * fi / m.local_element(i) : 0.0);
-    }
+      vfe[i] = v.local_element(i) +
+               (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
+    if (h > 0)
+      add_pad_accelerations(h, [&](unsigned int i, double dv) { vfe[i] += dv; });
     // the band's elements only (indexed as band_)
     vdx.resize(band_.size());
     vdy.resize(band_.size());
@@ -417,12 +422,8 @@ namespace coupling
     const unsigned int nl = f.locally_owned_size();
     std::vector<double> afe(nl, 0.0);
     for (unsigned int i = 0; i < nl; ++i)
-    {
-      double fi = f.local_element(i);
-      if (!pad_force_.empty() && !fe_.is_prescribed(i))
-        fi += pad_force_[i] / s_.prm.element_size;
-      afe[i] = m.local_element(i) > 0 ? fi / m.local_element(i) : 0.0;
-    }
+      afe[i] = m.local_element(i) > 0 ? f.local_element(i) / m.local_element(i) : 0.0;
+    add_pad_accelerations(1.0, [&](unsigned int i, double da) { afe[i] += da; });
     out_fe.assign(nl, 0.0);
     out_dem_x.assign(s_.e.size(), 0.0);
     out_dem_y.assign(s_.e.size(), 0.0);

@@ -158,8 +158,13 @@ namespace coupling
     void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                            std::vector<double> &vdy);
     std::vector<double> fe_dv_;
-    /// the pads' reactions of the last DEM forces per FE local entry (N, thickness d)
+    /// the pads' reactions of the last DEM forces on the pads' FE nodes, x and y
+    /// per entry of pad_nodes_ (N, thickness d)
     std::vector<double> pad_force_;
+    /// add(FE local entry, scale x the reaction's acceleration) for every pad node
+    /// entry that is not prescribed
+    template <typename Add>
+    void add_pad_accelerations(double scale, Add &&add) const;
     std::vector<double> pad_fx_, pad_fy_; ///< per pad, for the work
     double pad_work_ = 0.0;
     std::size_t pad_step_ = 0; ///< the DEM step of pad_force_

@@ -227,18 +227,20 @@ namespace coupling
     {
       std::map<std::array<long, 3>, unsigned int> at;
       const double key = 1e-3 * c.d;
+      auto key_of = [key](const dealii::Point<2> &x, unsigned int cc)
+      { return std::array<long, 3>{{std::lround(x[0] / key), std::lround(x[1] / key), long(cc)}}; };
       for_each_fe_entry(*rfe,
                         [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
                         {
                           if (x[1] <= y_a - 2 * row)
-                            at[{std::lround(x[0] / key), std::lround(x[1] / key), long(cc)}] = li;
+                            at[key_of(x, cc)] = li;
                         });
       for_each_fe_entry(*c.fe,
                         [&](unsigned int li, unsigned int cc, const dealii::Point<2> &x)
                         {
                           if (x[1] > y_a - 2 * row)
                             return;
-                          const auto it = at.find({std::lround(x[0] / key), std::lround(x[1] / key), long(cc)});
+                          const auto it = at.find(key_of(x, cc));
                           if (it == at.end())
                             throw std::logic_error("coupling::run_wave_case: an FE node of the "
                                                    "coupled block is not in the reference");

@@ -82,10 +82,7 @@ namespace dem
     const std::uint8_t stage = p.stage[k];
     if (stage == stage_of(PairStage::welding) || stage == stage_of(PairStage::breaking))
       effective_sides(p.k_link[k], p.tau_f[k], sa, sb, ta, tb);
-    const std::size_t a = static_cast<std::size_t>(p.i[k]), b = static_cast<std::size_t>(p.j[k]);
-    double area = p.area0[k] * p.weight[k];
-    if (prm.face_area == FaceArea::current && jr_.size() == e.size())
-      area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
+    const double area = face_area(k, p.weight[k]);
     const double sig = 0.5 * (sa + sb) * area, tau = 0.5 * (ta + tb) * area;
     fx = sig * p.nx[k] - tau * p.ny[k];
     fy = sig * p.ny[k] + tau * p.nx[k];
@@ -418,9 +415,7 @@ namespace dem
 
     if (stage == stage_of(PairStage::welding) || stage == stage_of(PairStage::breaking))
       effective_sides(p.k_link[k], tf, sa, sb, ta, tb);
-    double area = p.area0[k] * p.weight[k];
-    if (prm.face_area == FaceArea::current)
-      area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
+    const double area = face_area(k, p.weight[k]);
     // a contact damps its normal motion only: tangential damping would act on the
     // slip velocity and add a viscous part to Coulomb's friction (measured: +0.0074
     // on mu = 0.3 at 0.5 m/s with 10 % of critical)

@@ -846,7 +846,6 @@ namespace dem
 
   void System::correction_force_pass()
   {
-    const bool current_area = prm.face_area == FaceArea::current;
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
     const bool backward_euler = prm.plane_state == PlaneState::plane_strain;
@@ -896,13 +895,7 @@ namespace dem
           !(e.no_fracture[a] | e.no_fracture[b]))
         onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
 
-      double area = p.area0[k] * p.weight[k];
-      if (current_area)
-      {
-        // S = S0 J R / q per side (virial consistency), J the volume ratio; in plane
-        // stress J includes the thickness change (plastic + elastic eps_zz)
-        area *= 0.5 * (jr_[a] / p.q_ij[k] + jr_[b] / p.q_ji[k]);
-      }
+      const double area = face_area(k, p.weight[k]);
       apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
     }
     // Handshake weights (coupling/handshake.h): the element's volumetric part P
@@ -921,9 +914,7 @@ namespace dem
         continue; // contacts carry no P; the band is elastic and has no welds
       const int a = p.i[k], b = p.j[k];
       const double qa = p.q_ij[k], qb = p.q_ji[k], wk = p.weight[k];
-      double area = p.area0[k];
-      if (current_area)
-        area *= 0.5 * (jr_[a] / qa + jr_[b] / qb);
+      const double area = face_area(k, 1.0);
       // the arm-weighted mean of both ends' beta P (pair_energy's pbar), each end
       // at its own weight minus the pair's
       const double sig = (qa * beta_a_[k] * (e.vol_weight[a] - wk) * e.p_side[a] +

@@ -182,6 +182,16 @@ namespace dem
     void return_pass();
     void correction_force_pass();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
+    /// Face area of pair k for its forces: S0 x weight, times the mean of both sides'
+    /// J R / q with FaceArea::current (virial consistency; J includes the plane-stress
+    /// thickness change)
+    double face_area(std::size_t k, double weight) const
+    {
+      double area = p.area0[k] * weight;
+      if (prm.face_area == FaceArea::current && jr_.size() == e.size())
+        area *= 0.5 * (jr_[p.i[k]] / p.q_ij[k] + jr_[p.j[k]] / p.q_ji[k]);
+      return area;
+    }
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
