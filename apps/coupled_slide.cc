@@ -357,6 +357,7 @@ int main(int argc, char **argv)
         .num("welds_completed", static_cast<double>(run.sys.bonds.welds_completed))
         .num("breaks_completed", static_cast<double>(run.sys.bonds.breaks_completed))
         .num("energy_balance_error", balance_err)
+        .num("fabric_fallback_element_steps", static_cast<double>(run.sys.fabric_fallbacks))
         .interaction(dem_prm.interaction)
         .run(run.sys.e.size(), run.sys.step_count, wall,
              static_cast<double>(run.sys.step_count) * static_cast<double>(run.sys.e.size()) /

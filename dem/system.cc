@@ -1,6 +1,7 @@
 #include "system.h"
 
 #include "bond_law.h"
+#include "fabric.h"
 
 #include <algorithm>
 #include <cmath>
@@ -490,7 +491,8 @@ namespace dem
           // which keeps tr(sigma_hat) + sigma_zz: isochoric shear to gamma = 0.5
           // keeps |sigma_m| < 1 % sigma_y (the kinematic form below: 40 %).
           dszz = mc_.dszz_coef * dvol;
-          const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+          double ga, gb, gc;
+          reference_fabric(k, ga, gb, gc);
           const double det = ga * gc - gb * gb;
           const double tr0 =
               (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
@@ -613,6 +615,20 @@ namespace dem
     }
   }
 
+  // The lattice pairs' reference fabric G = sum w X^ (x) X^ of element k, turned with
+  // its neighbourhood (the polar rotation of this step's B = sum r (x) X). Until
+  // 2026-12-12 G was used in the lab frame: a debris element with few links that rolled
+  // recovered its stress in the wrong directions, and in plane strain the trace
+  // closure ratcheted (Fabric.TurnedDebrisClusterKeepsItsStress: a yielded four-element
+  // cluster turned once round changed sigma_eq by 0.69 sigma_y in plane stress and
+  // reached 1e16 sigma_y in plane strain). A full neighbourhood has an isotropic G,
+  // which the rotation leaves bit for bit as it is.
+  void System::reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const
+  {
+    ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+    rotate_reference_fabric(ga, gb, gc, acc_[k].bxx, acc_[k].bxy, acc_[k].byx, acc_[k].byy);
+  }
+
   // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference
   // fabric), for the trace closure of the next step (plane strain).
   void System::lattice_traces()
@@ -620,7 +636,8 @@ namespace dem
     const std::size_t n = e.size();
     for (std::size_t k = 0; k < n; ++k)
     {
-      const double ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
+      double ga, gb, gc;
+      reference_fabric(k, ga, gb, gc);
       const double det = ga * gc - gb * gb;
       if (!(det > 0.0))
       {
@@ -649,7 +666,9 @@ namespace dem
       map_b_[k] = 1.0;
       lat_trace_[k] = lat_tr_[k];
       p_trial_[k] = e.p_side[k];
-      const double fa = gxx_[k] + cgxx_[k], fb = gxy_[k] + cgxy_[k], fc = gyy_[k] + cgyy_[k];
+      double ga, gb, gc;
+      reference_fabric(k, ga, gb, gc);
+      const double fa = ga + cgxx_[k], fb = gb + cgxy_[k], fc = gc + cgyy_[k];
       if (fa + fc <= 0.0)
       {
         e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
@@ -657,29 +676,24 @@ namespace dem
         tszz_[k] = e.szz[k];
         continue;
       }
-      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped);
-      // reference fabric of the lattice pairs plus the current one of the contacts
-      const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
-      const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
-      double ixx, ixy, iyy;
-      if (l2 > 0.1)
+      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped):
+      // the reference fabric of the lattice pairs plus the current one of the contacts
+      SymInverse inv = fabric_pseudo_inverse(fa, fb, fc);
+      // Guard (2026-12-12): G holds reference normals, the tractions S and the fabric F
+      // current ones. An element with few links that is strongly distorted (debris)
+      // can get G^-1 F far from a projection: a uniform side shift comes back
+      // amplified, and the plane-stress re-anchor of P at (lambda / K) sigma_m then
+      // feeds P back into itself (x8 a step to 4e11 Pa in a sliding run before the
+      // rotation above and this guard, docs/sliding.md). Where G^-1 F amplifies by
+      // more than shift_gain_limit the current fabric F is inverted instead (F^+ F is
+      // a projection). F for every element fails the large-strain isochoric tests
+      // (spurious sigma_m of 5.8 sigma_y in plane strain), so G stays the default.
+      if (shift_gain(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy) > shift_gain_limit)
       {
-        const double det = fa * fc - fb * fb;
-        ixx = fc / det, ixy = -fb / det, iyy = fa / det;
+        inv = fabric_pseudo_inverse(acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
+        ++fabric_fallbacks;
       }
-      else
-      {
-        // keep only the eigenvector of l1
-        double vx = fb, vy = l1 - fa;
-        if (std::abs(vx) + std::abs(vy) < 1e-14 * (std::abs(l1) + 1e-300))
-          vx = l1 - fc, vy = fb;
-        if (std::abs(vx) + std::abs(vy) < 1e-300)
-          vx = 1.0, vy = 0.0;
-        const double nv = 1.0 / std::hypot(vx, vy);
-        vx *= nv, vy *= nv;
-        const double il = l1 > 0.1 ? 1.0 / l1 : 0.0;
-        ixx = il * vx * vx, ixy = il * vx * vy, iyy = il * vy * vy;
-      }
+      const double ixx = inv.xx, ixy = inv.xy, iyy = inv.yy;
       double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
       double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
       double sxy =

@@ -118,6 +118,9 @@ namespace dem
     /// parts on the face (partial pairs with their effective sides).
     void pair_force(std::size_t k, double &fx, double &fy) const;
     bool record_events = false;
+    /// element-steps whose stress recovery fell back to the current fabric (the
+    /// reference fabric would have amplified a uniform side shift; return_pass)
+    std::size_t fabric_fallbacks = 0;
     std::vector<BondEvent> events;
     double time = 0.0;
     std::size_t step_count = 0;
@@ -171,6 +174,7 @@ namespace dem
     double side_equivalent_stress(std::size_t k, int side) const;
 
   private:
+    void reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const;
     void lattice_add(std::size_t k, int sign);
     double local_energy(const std::vector<std::size_t> &elements);
     void kinematics_pass();

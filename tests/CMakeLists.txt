@@ -2,6 +2,7 @@
 add_executable(dem_unit_tests
   unit/test_lattice_hooke.cc
   unit/test_large_strain.cc
+  unit/test_fabric.cc
   unit/test_tension.cc
   unit/test_wave_speed.cc
   unit/test_energy.cc

@@ -1,0 +1,85 @@
+#pragma once
+// The fabric tensor of an element's sides, F = sum_s w_s n_s (x) n_s (Eq. 1 of the
+// source paper with the fabric correction), its pseudo-inverse, and how much the
+// stress recovery sigma_hat = F^+ S amplifies a uniform shift of the sides.
+#include <algorithm>
+#include <cmath>
+
+namespace dem
+{
+  /// A symmetric 2x2 tensor (xx, xy, yy).
+  struct SymInverse
+  {
+    double xx = 0.0, xy = 0.0, yy = 0.0;
+  };
+
+  /// Eigenvalues below this are dropped by the pseudo-inverse (a full hexagonal
+  /// neighbourhood has both eigenvalues 1: w = R S0 / V0 = 1/3 on six sides).
+  inline constexpr double fabric_eigenvalue_cutoff = 0.1;
+
+  /// Largest amplification of a uniform side shift that the stress recovery may
+  /// show before the element's current fabric is inverted instead (System::return_pass).
+  /// A consistent recovery gives 1; the re-anchor of P at (lambda / K) sigma_m has
+  /// the loop gain (lambda / K) tr(P) / 3 <= 0.69 * 2 * limit / 3 < 1 for nu = 0.3.
+  inline constexpr double shift_gain_limit = 1.5;
+
+  /// Pseudo-inverse of the symmetric fabric (a, b; b, c): the inverse if both
+  /// eigenvalues exceed the cut-off, else the inverse on the larger eigenvector only,
+  /// zero if neither does.
+  inline SymInverse fabric_pseudo_inverse(double a, double b, double c)
+  {
+    SymInverse r;
+    if (a + c <= 0.0)
+      return r;
+    const double tr = a + c, df = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+    const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
+    if (l2 > fabric_eigenvalue_cutoff)
+    {
+      const double det = a * c - b * b;
+      r.xx = c / det, r.xy = -b / det, r.yy = a / det;
+      return r;
+    }
+    // keep only the eigenvector of l1
+    double vx = b, vy = l1 - a;
+    if (std::abs(vx) + std::abs(vy) < 1e-14 * (std::abs(l1) + 1e-300))
+      vx = l1 - c, vy = b;
+    if (std::abs(vx) + std::abs(vy) < 1e-300)
+      vx = 1.0, vy = 0.0;
+    const double nv = 1.0 / std::hypot(vx, vy);
+    vx *= nv, vy *= nv;
+    const double il = l1 > fabric_eigenvalue_cutoff ? 1.0 / l1 : 0.0;
+    r.xx = il * vx * vx, r.xy = il * vx * vy, r.yy = il * vy * vy;
+    return r;
+  }
+
+  /// The reference fabric G = (a, b; b, c) turned by the rotation R of the polar
+  /// decomposition of B = sum r (x) X (current pair vectors r against reference X):
+  /// R G R^T. For a rigid rotation B = R sum X (x) X, whose polar rotation is R
+  /// exactly; the angle comes from (B_xx + B_yy, B_yx - B_xy) without trigonometry.
+  /// An isotropic G (a full neighbourhood) is returned untouched.
+  inline void rotate_reference_fabric(double &a, double &b, double &c, double bxx, double bxy,
+                                      double byx, double byy)
+  {
+    if (std::abs(a - c) + std::abs(b) <= 1e-12 * (std::abs(a) + std::abs(c)))
+      return;
+    const double cs = bxx + byy, sn = byx - bxy, h = std::hypot(cs, sn);
+    if (!(h > 0.0))
+      return;
+    const double co = cs / h, si = sn / h;
+    const double cc = co * co, ss = si * si, csn = co * si;
+    const double na = cc * a - 2.0 * csn * b + ss * c;
+    const double nc = ss * a + 2.0 * csn * b + cc * c;
+    const double nb = csn * (a - c) + (cc - ss) * b;
+    a = na, b = nb, c = nc;
+  }
+
+  /// Largest eigenvalue of sym(inv . F): what sigma_hat = inv S makes of a uniform
+  /// normal stress of 1 on every side of fabric F = (fxx, fxy; fxy, fyy).
+  inline double shift_gain(const SymInverse &inv, double fxx, double fxy, double fyy)
+  {
+    const double pxx = inv.xx * fxx + inv.xy * fxy;
+    const double pyy = inv.xy * fxy + inv.yy * fyy;
+    const double pxy = 0.5 * ((inv.xx * fxy + inv.xy * fyy) + (inv.xy * fxx + inv.yy * fxy));
+    return 0.5 * (pxx + pyy) + std::sqrt(0.25 * (pxx - pyy) * (pxx - pyy) + pxy * pxy);
+  }
+} // namespace dem
