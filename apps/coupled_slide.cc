@@ -295,9 +295,16 @@ int main(int argc, char **argv)
       dealii::TimerOutput::Scope t(timer, "files");
       write_tables();
     }
-    // summary: mean COF over thirds of the slide (stages are not detected
-    // automatically), fragments at the end, energy balance
+    // summary: the stages of the COF curve (dem/stages.h) and the mean COF over
+    // thirds of the slide, fragments at the end, energy balance
     const auto &rows = run.rows;
+    dem::StageSplit stages;
+    {
+      std::vector<double> sd, cf;
+      for (const auto &r : rows)
+        sd.push_back(r.distance), cf.push_back(r.cof);
+      stages = dem::detect_stages(sd, cf, sp.out.stages);
+    }
     double thirds[3] = {0, 0, 0};
     int nthird[3] = {0, 0, 0};
     for (const auto &r : rows)
@@ -336,7 +343,13 @@ int main(int argc, char **argv)
         .num("sliding_speed_m_per_s", sp.scene.speed)
         .num("sliding_distance_m", run.distance())
         .num("time_step_s", dt)
-        .text("stages", "not detected automatically; COF means over thirds of the slide")
+        .text("stages", stages.description())
+        .num("stage_I_end_m", stages.stage_i_end)
+        .num("stage_III_start_m", stages.stage_iii_start)
+        .num("mean_cof_stage_I", stages.mean_cof[0])
+        .num("mean_cof_stage_II", stages.mean_cof[1])
+        .num("mean_cof_stage_III", stages.mean_cof[2])
+        .flag("stage_III_reached", stages.steady_found)
         .num("mean_cof_first_third", nthird[0] ? thirds[0] / nthird[0] : 0)
         .num("mean_cof_second_third", nthird[1] ? thirds[1] / nthird[1] : 0)
         .num("mean_cof_last_third", nthird[2] ? thirds[2] / nthird[2] : 0)
@@ -496,6 +509,13 @@ int main(int argc, char **argv)
                 nthird[2] ? thirds[2] / nthird[2] : 0, lr.cof_mean, fin.fragments.size(),
                 lr.load_carrying, lr.rolling, lr.wedges, lr.transfer, max_el,
                 run.sys.bonds.welds_completed, run.sys.bonds.breaks_completed, balance_err);
+    std::printf("  stages %s: stage I to %.1f um (mean COF %.3f), stage II to %.1f um (%.3f)",
+                stages.description().c_str(), stages.stage_i_end * 1e6, stages.mean_cof[0],
+                stages.stage_iii_start * 1e6, stages.mean_cof[1]);
+    if (stages.steady_found)
+      std::printf(", stage III mean COF %.3f\n", stages.mean_cof[2]);
+    else
+      std::printf("\n");
     timer.print_summary();
     if (out.picture)
     {

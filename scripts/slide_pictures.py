@@ -41,6 +41,14 @@ def cof_picture(out):
     ax2.plot(s, frag, lw=1, color="C3", label="fragments")
     ax2.set_ylabel("fragments", color="C3")
     summary = json.load(open(os.path.join(out, "summary.json")))
+    # stage boundaries (green, as in the paper's Fig. 6) and the stage III mean
+    for key in ("stage_I_end_m", "stage_III_start_m"):
+        x = summary.get(key, 0.0) * 1e6
+        if 0.0 < x < s[-1]:
+            ax.axvline(x, color="green", lw=1.2)
+    if summary.get("stage_III_reached"):
+        ax.axhline(summary["mean_cof_stage_III"], color="k", ls="--", lw=1,
+                   label="stage III mean %.3f" % summary["mean_cof_stage_III"])
     ax.set_title("%s, %s: %d elements" % (summary.get("model", ""), summary.get("plane_state", ""),
                                          summary["elements"]))
     lines = ax.get_legend_handles_labels()
@@ -107,6 +115,14 @@ def main():
     out = sys.argv[1]
     cof_picture(out)
     summary = json.load(open(os.path.join(out, "summary.json")))
+    # stage boundaries (green, as in the paper's Fig. 6) and the stage III mean
+    for key in ("stage_I_end_m", "stage_III_start_m"):
+        x = summary.get(key, 0.0) * 1e6
+        if 0.0 < x < s[-1]:
+            ax.axvline(x, color="green", lw=1.2)
+    if summary.get("stage_III_reached"):
+        ax.axhline(summary["mean_cof_stage_III"], color="k", ls="--", lw=1,
+                   label="stage III mean %.3f" % summary["mean_cof_stage_III"])
     d = summary["element_size_m"]
     for h5 in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
         zone_picture(out, h5, d, summary)

@@ -3,6 +3,7 @@ add_executable(dem_unit_tests
   unit/test_lattice_hooke.cc
   unit/test_large_strain.cc
   unit/test_fabric.cc
+  unit/test_stages.cc
   unit/test_tension.cc
   unit/test_wave_speed.cc
   unit/test_energy.cc
@@ -75,7 +76,7 @@ add_test(NAME coupled_slide_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide
     "-DARGS=${SLIDE_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
     "-DEXPECT_FILES=timeseries.csv;fragments.csv;summary.json;snapshots.xdmf;snapshot_0000.h5;snapshot_0001.h5;cof.png;zone_0001.png"
-    "-DEXPECT_JSON=\"lower_sm_m\": [0-9];\"mean_cof_first_third\";\"fragments\";\"energy_balance_error\";\"friction_coefficient\": 0.3"
+    "-DEXPECT_JSON=\"lower_sm_m\": [0-9];\"mean_cof_first_third\";\"stages\": \"[I, ]+;\"mean_cof_stage_II\";\"fragments\";\"energy_balance_error\";\"friction_coefficient\": 0.3"
     -P ${SCENE}/run_app_check.cmake)
 add_test(NAME coupled_slide_deterministic
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} "-DARGS=${SLIDE_SMALL};--set;Output/Picture=false"
@@ -95,6 +96,7 @@ fdc_bad_slide(distance "Run/Max steps" "--set;Run/Max steps=1000")
 fdc_bad_slide(layer "Coupling/DEM layer thickness" "--set;Coupling/DEM layer thickness=60e-6")
 fdc_bad_slide(odd_length "Scene/Length" "--set;Scene/Length=62e-6")
 fdc_bad_slide(max_cell "Coupling/FE max cell size" "--set;Coupling/FE max cell size=1e-6")
+fdc_bad_slide(stage_band "Output/Stage band" "--set;Output/Stage band=2")
 
 # Issue 6: coupled_slide with Model = coupled (the default of slide_quick.prm)
 set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Coupling/Overlap cells=2;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")

@@ -124,6 +124,14 @@ namespace app
                         "pictures (comma-separated; empty: start and end only).");
       prm.declare_entry("Fragment threshold", "0.5", Patterns::Double(0, 1),
                         "k_link above which a pair joins two elements into one piece.");
+      prm.declare_entry("Stage band", "0.15", Patterns::Double(0.01, 1),
+                        "Stage detection (dem/stages.h): stage III (steady friction) starts "
+                        "where the COF's moving mean stays within this fraction of the stage's "
+                        "mean COF (plus three standard errors of the moving mean) and its trend "
+                        "within the fraction itself, to the end of the run (0.01..1).");
+      prm.declare_entry("Stage III minimum share", "0.25", Patterns::Double(0.05, 0.9),
+                        "Stage detection: stage III must cover at least this share of the "
+                        "sliding distance, else it is reported as not reached (0.05..0.9).");
     }
   }
 
@@ -182,7 +190,10 @@ namespace app
         p.out.snapshots.push_back(dealii::Utilities::string_to_double(t));
       std::sort(p.out.snapshots.begin(), p.out.snapshots.end());
       p.out.fragment_threshold = prm.get_double("Fragment threshold");
+      p.out.stages.band = prm.get_double("Stage band");
+      p.out.stages.min_stage_iii = prm.get_double("Stage III minimum share");
     }
+    p.out.stages.window = p.run.cof_window;
     p.run.output_interval = p.out.output_interval;
     p.run.fragment_threshold = p.out.fragment_threshold;
     if (p.out.output_interval > p.run.sliding_distance)

@@ -4,6 +4,7 @@
 
 #include "coupling/parameters.h"
 #include "dem/slide.h"
+#include "dem/stages.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -17,6 +18,7 @@ namespace app
     double output_interval = 1e-6;    ///< sliding distance between output rows, m
     std::vector<double> snapshots;    ///< sliding distances of snapshots and pictures, m
     double fragment_threshold = 0.5;  ///< k_link above which a pair joins a piece
+    dem::StageParameters stages;      ///< stage detection of the COF curve
   };
 
   struct SlideParameters
