@@ -35,7 +35,8 @@ namespace
 {
   std::string timeseries_header()
   {
-    return "time_s,sliding_distance_m,normal_force_N,tangential_force_N,cof,cof_window_mean,"
+    return "time_s,sliding_distance_m,normal_force_N,tangential_force_N,cof,"
+           "normal_force_interval_N,tangential_force_interval_N,cof_interval,cof_window_mean,"
            "fragments,load_carrying,rolling,wedges,transfer,mean_fragment_elements,"
            "lower_in_upper,upper_in_lower,linked_pairs,welding_pairs,breaking_pairs,"
            "unlinked_pairs,touching_pairs,welded_area_m2,broken_area_m2,kinetic_J,elastic_J,"
@@ -49,7 +50,7 @@ namespace
     os.precision(10);
     const auto &e = r.energy;
     os << r.time << ',' << r.distance << ',' << r.fn << ',' << r.ft << ',' << r.cof << ','
-       << r.cof_mean << ',' << r.fragments << ',' << r.load_carrying << ',' << r.rolling << ','
+       << r.fn_interval << ',' << r.ft_interval << ',' << r.cof_interval << ',' << r.cof_mean << ',' << r.fragments << ',' << r.load_carrying << ',' << r.rolling << ','
        << r.wedges << ',' << r.transfer << ',' << r.mean_fragment_elements << ','
        << r.lower_in_upper << ',' << r.upper_in_lower << ',' << r.pairs.linked << ','
        << r.pairs.welding << ',' << r.pairs.breaking << ',' << r.pairs.unlinked << ','
@@ -248,7 +249,7 @@ int main(int argc, char **argv)
         std::printf("  %5.1f %%  slide %8.3f um  COF %6.3f (window %6.3f)  fragments %3zu "
                     "(load-carrying %zu)  welding %zu breaking %zu  v_max %.3g m/s  %7.0f steps/s  "
                     "ETA %7.1f s\n",
-                    100.0 * f, run.distance() * 1e6, r.cof, r.cof_mean, r.fragments,
+                    100.0 * f, run.distance() * 1e6, r.cof_interval, r.cof_mean, r.fragments,
                     r.load_carrying, r.pairs.welding, r.pairs.breaking, r.max_speed, sps,
                     f > 0 ? wall * (1.0 - f) / f : 0.0);
         std::fflush(stdout);
@@ -302,7 +303,7 @@ int main(int argc, char **argv)
     {
       std::vector<double> sd, cf;
       for (const auto &r : rows)
-        sd.push_back(r.distance), cf.push_back(r.cof);
+        sd.push_back(r.distance), cf.push_back(r.cof_interval);
       stages = dem::detect_stages(sd, cf, sp.out.stages);
     }
     double thirds[3] = {0, 0, 0};
@@ -311,7 +312,7 @@ int main(int argc, char **argv)
       if (r.distance > 0)
       {
         const int k = std::min(2, static_cast<int>(3.0 * r.distance / sp.run.sliding_distance));
-        thirds[k] += r.cof, ++nthird[k];
+        thirds[k] += r.cof_interval, ++nthird[k];
       }
     const dem::BodyAnalysis &fin = run.last_analysis(); // the state at the last output
     std::size_t max_el = 0;
@@ -439,6 +440,7 @@ int main(int argc, char **argv)
           .text("weight_function",
                 sp.coupling.shape == coupling::WeightShape::linear ? "linear" : "cosine")
           .num("fine_damping_per_s", sp.coupling.fine_damping)
+          .text("multiplier_solve", sp.coupling.lumped ? "lumped" : "exact")
           .num("fe_cells", static_cast<double>(cs->fe_cells()))
           .num("lower_band_dem_end_m", cs->lower.y_dem)
           .num("upper_band_dem_end_m", cs->upper.y_dem)

@@ -40,6 +40,12 @@ A study file is in deal.II ParameterHandler syntax:
                                                      #   mean over sliding distance,
                                                      #   specimen_test stress over strain
       set Log y = false                              # lines: logarithmic Y axis
+      set Noise floor = v001, v002                   # pareto: variants that repeat the
+                                                     #   reference with a perturbation that
+                                                     #   should not matter (e.g. dt x 0.995):
+                                                     #   their largest error is drawn as a
+                                                     #   band; errors inside it are not
+                                                     #   resolved
     end
 
 Every variant runs as `APP --set Output/Directory=OUT/vNNN --set Entry=value ... BASE`
@@ -143,6 +149,7 @@ def read_study(path):
         "reference": chart.get("Reference", ""),
         "curve": parse_curve(chart.get("Curve", DEFAULT_CURVES.get(app, "")), path),
         "log_y": chart.get("Log y", "false") == "true",
+        "noise": [v.strip() for v in chart.get("Noise floor", "").split(",") if v.strip()],
     }
 
 
@@ -304,11 +311,17 @@ def pareto(study, rows, plt):
     if bad:
         ax.text(0.99, 0.02, "not stable (no point):\n" + "\n".join(bad), transform=ax.transAxes,
                 fontsize=7, ha="right", va="bottom", color="tab:red")
-    ax.text(0.01, 0.98, "variant: " + ", ".join(e.split("/")[-1] for e, _ in study["sweeps"]),
-            transform=ax.transAxes, fontsize=7, va="top")
+    ax.text(0.01, 0.02, "variant: " + ", ".join(e.split("/")[-1] for e, _ in study["sweeps"]),
+            transform=ax.transAxes, fontsize=7, va="bottom")
     if front:
         ax.plot([p[0] for p in front], [max(p[1], 1e-4) for p in front], "--", color="tab:orange",
                 label="Pareto front")
+    noise = [yv for _, yv, r in pts if r["variant"] in study["noise"]]
+    if noise:
+        lo = min(max(yv, 1e-4) for _, yv, _ in pts) / 2
+        ax.axhspan(lo, max(noise), color="0.88", zorder=0,
+                   label=f"noise floor ({', '.join(study['noise'])}): {max(noise):.3g}")
+        ax.set_ylim(bottom=lo)
     if ref is not None and number(ref.get(study["x"])) is not None:
         ax.axvline(number(ref.get(study["x"])), color="k", lw=0.8, ls=":",
                    label=f"reference {study['reference']} ({study['x']} = {number(ref.get(study['x'])):.3g})")

@@ -37,6 +37,7 @@ namespace
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
     double fine_damping = 0.0;
+    bool lumped = false;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
   };
@@ -65,6 +66,11 @@ namespace
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
                       "FE weight across the band: linear (default) or cosine.");
+    prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
+                      "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
+                      "factorisation; lumped: the multiplier matrix replaced by its row sums (one "
+                      "diagonal solve, the constraint met only in part; its error: "
+                      "docs/coupling.md).");
   }
 
   WaveList parse_waves(ParameterHandler &prm)
@@ -80,6 +86,7 @@ namespace
     for (const auto &a : dealii::Utilities::split_string_list(prm.get("Wavelengths over h")))
       l.lambdas.push_back(std::stod(a));
     l.fine_damping = prm.get_double("Fine damping");
+    l.lumped = prm.get("Multiplier solve") == "lumped";
     l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
     l.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
                                                      : coupling::WeightShape::linear;
@@ -148,6 +155,7 @@ int main(int argc, char **argv)
             wc.plane_state = dem_prm.plane_state, wc.material = mat;
             wc.element_size = dem_prm.element_size;
             wc.fine_damping = list.fine_damping;
+            wc.lumped = list.lumped;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
             const coupling::WaveResult r = coupling::run_wave_case(wc);
             // the measure: against the pure-DEM reference (DEM -> FE, any angle and
@@ -191,6 +199,7 @@ int main(int argc, char **argv)
            dem_prm.plane_state == dem::PlaneState::plane_strain ? "plane strain" : "plane stress")
         .num("element_size_m", dem_prm.element_size)
         .num("fine_damping_per_s", list.fine_damping)
+        .text("multiplier_solve", list.lumped ? "lumped" : "exact")
         .num("cases", static_cast<double>(n))
         .num("cases_with_lambda_at_least_4h", static_cast<double>(gated))
         .num("cases_meeting_gates", static_cast<double>(meets))

@@ -145,6 +145,7 @@ namespace coupling
       b->fe->initialize();
       b->hs = std::make_unique<Handshake>(*b->fe, s, *b->w, static_cast<int>(b->pad_group));
       b->hs->fine_damping = cp.fine_damping;
+      b->hs->lumped = cp.lumped;
     }
     // the FE entries the observers read: the base's x, the top's y
     auto entry_at = [&](const fem::Block &blk, unsigned int comp, double y, const char *what)

@@ -222,6 +222,12 @@ namespace coupling
     Eigen::SparseMatrix<double> Ad(n, n);
     Ad.setFromTriplets(ta.begin(), ta.end());
     a_ = A + Ad;
+    inv_lumped_.resize(n);
+    {
+      const Eigen::VectorXd rows = a_ * Eigen::VectorXd::Ones(n);
+      for (int i = 0; i < n; ++i)
+        inv_lumped_[i] = rows[i] > 0.0 ? 1.0 / rows[i] : 0.0;
+    }
     solver_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(a_);
     if (solver_->info() != Eigen::Success)
       throw std::runtime_error("coupling::Handshake: the multiplier matrix is singular (an "
@@ -358,7 +364,10 @@ namespace coupling
       constraint(vfe_, c == 0 ? vdx_ : vdy_, c, g_);
       gmax = std::max(gmax, g_.cwiseAbs().maxCoeff());
       g_ = -g_;
-      lam_ = solver_->solve(g_);
+      if (lumped)
+        lam_ = g_.cwiseProduct(inv_lumped_);
+      else
+        lam_ = solver_->solve(g_);
       // B^T l onto the FE nodes, C^T l onto the DEM elements
       transpose(lam_, bt_, [&](std::size_t k, double ct) { vd[k] -= s_.e.inv_mass[k] * ct; });
       for (std::size_t n = 0; n < nodes_.size(); ++n)

@@ -19,7 +19,7 @@
 //   correction:  v_fe += M_fe^-1 B^T l, v_dem -= M_dem^-1 C^T l with
 //                (B M_fe^-1 B^T + C M_dem^-1 C^T) l = -g(v*), factored once
 //                (Eigen sparse LDL^T; the reference positions do not move). Both
-//                components share the matrix. Momentum is conserved exactly: the
+//                components share the matrix. Option: the lumped variant (`lumped`). Momentum is conserved exactly: the
 //                column sums of B and C are equal.
 //
 // Units: FE masses and forces are per unit thickness, the DEM's for the
@@ -72,6 +72,15 @@ namespace coupling
     /// Half-step (default, RATTLE-like: the constraint forces do no work over
     /// a drift) or full-step velocities.
     bool at_half_step = true;
+    /// The lumped variant (an option; the exact solve is the default): the
+    /// multiplier matrix A replaced by the diagonal of its row sums (A has no
+    /// negative entry, so they are positive and diag(A 1) - A is positive
+    /// semi-definite). One diagonal solve a step: the constraint is met only in
+    /// part, the rest carried to the next step; momentum is still conserved
+    /// exactly (equal column sums of B and C). Its error is measured in
+    /// Handshake.LumpedMultipliersHaveAMeasuredError (docs/coupling.md).
+    /// Applies to correct_velocities; constraint_forces always solves exactly.
+    bool lumped = false;
     /// Fine-fluctuation damping (DESIGN.md 6), rate in 1/s at the FE end of the
     /// band, ramped by the FE weight: the DEM band velocities minus the FE
     /// velocity at the element decay as exp(-rate w dt) before the constraint.
@@ -177,6 +186,7 @@ namespace coupling
     Eigen::VectorXd g_, lam_;
     double damping_work_ = 0.0;
     Eigen::SparseMatrix<double> a_;
+    Eigen::VectorXd inv_lumped_; ///< 1 / row sums of a_ (the lumped variant)
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_;
   };
 } // namespace coupling

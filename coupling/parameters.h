@@ -21,6 +21,8 @@ namespace coupling
     /// until the band's volumetric forces carried the element weights, a mode of
     /// the band's FE-end row grew without it (docs/coupling.md).
     double fine_damping = 1e9;
+    /// Handshake::lumped: the lumped multiplier solve instead of the exact one
+    bool lumped = false;
     double growth_ratio = 1.2;  ///< FE cell height growth away from the band
     double max_cell = 16e-6;    ///< cap of the FE cell height, m
     /// The too-thin-layer warning: plastic work, welding or fracture within this

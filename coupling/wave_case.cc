@@ -103,6 +103,7 @@ namespace coupling
     c.build(ufield, vfield, 0.0, [&](const dealii::Point<2> &p) { return curl(ufield, p); },
             [&](const dealii::Point<2> &p) { return curl(vfield, p); });
     c.hs->fine_damping = wc.fine_damping;
+    c.hs->lumped = wc.lumped;
     c.hs->correct_velocities();
     auto side_energy = [&]() { return c.side_energy(dem_to_fem); };
     // normal incidence: the wave running away from the band on the incident side,

@@ -49,6 +49,7 @@ namespace coupling
     dem::Material material;
     double element_size = 1e-6; ///< d
     double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
+    bool lumped = false;        ///< Handshake::lumped
     std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)
     WeightShape shape = WeightShape::linear;
     /// also run the pure-DEM (DEM -> FE) or pure-FE (FE -> DEM) reference

@@ -47,7 +47,10 @@ namespace dem
     if (coupling)
     {
       while (sys.time < target - 0.5 * sys.dt())
+      {
         coupling->step();
+        sample_platen();
+      }
       distance_ = coupling->base_displacement();
       next_out_ += dt_out_;
       return;
@@ -57,8 +60,24 @@ namespace dem
     {
       sys.step();
       distance_ += sys.e.dx[b0];
+      sample_platen();
     }
     next_out_ += dt_out_;
+  }
+
+  // the platen's reaction after a step, summed for the interval means of observe()
+  void SlideRun::sample_platen()
+  {
+    double fn, ft;
+    if (coupling)
+      coupling->platen_forces(fn, ft);
+    else
+    {
+      const BoundaryGroup &g = sys.groups[scene.platen];
+      fn = g.reaction_y, ft = g.reaction_x;
+    }
+    fn_sum_ += fn, ft_sum_ += ft;
+    ++f_steps_;
   }
 
   void SlideRun::update_reach()
@@ -205,10 +224,18 @@ namespace dem
     // COF only once the platen carries a load (1 % of the requested force)
     const double target = scene_prm.pressure * scene.area;
     r.cof = r.fn > 0.01 * target ? r.ft / r.fn : 0.0;
+    if (f_steps_ > 0)
+      r.fn_interval = fn_sum_ / static_cast<double>(f_steps_),
+      r.ft_interval = ft_sum_ / static_cast<double>(f_steps_);
+    else // no step since the last row (the first row): the point values
+      r.fn_interval = r.fn, r.ft_interval = r.ft;
+    fn_sum_ = ft_sum_ = 0.0;
+    f_steps_ = 0;
+    r.cof_interval = r.fn_interval > 0.01 * target ? r.ft_interval / r.fn_interval : 0.0;
     const std::size_t w = std::min<std::size_t>(run_prm.cof_window, rows.size() + 1);
-    double sum = r.cof;
+    double sum = r.cof_interval;
     for (std::size_t k = rows.size() + 1 - w; k < rows.size(); ++k)
-      sum += rows[k].cof;
+      sum += rows[k].cof_interval;
     r.cof_mean = sum / static_cast<double>(w);
     last_ = analysis();
     const BodyAnalysis &a = last_;

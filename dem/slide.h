@@ -28,7 +28,13 @@ namespace dem
     double time = 0, distance = 0;  ///< s; slide of the base, m
     double fn = 0, ft = 0;          ///< platen normal and tangential reaction, N
     double approach = 0;            ///< downward displacement of the top, m
-    double cof = 0, cof_mean = 0;   ///< F_t / F_n and its window mean
+    double cof = 0;                 ///< F_t / F_n at the output step (the paper's instantaneous COF)
+    /// the platen forces averaged over every step of the output interval (a force
+    /// sensor's reading), and their ratio: the COF that the window mean, the stages,
+    /// the thirds and the studies use (the point sample aliases the blocks' elastic
+    /// oscillation: +-1 about a mean of 0.5 on the quick scene)
+    double fn_interval = 0, ft_interval = 0, cof_interval = 0;
+    double cof_mean = 0;            ///< window mean of cof_interval over cof_window rows
     std::size_t fragments = 0, load_carrying = 0, rolling = 0, wedges = 0, transfer = 0;
     double mean_fragment_elements = 0;
     std::size_t lower_in_upper = 0, upper_in_lower = 0;
@@ -135,6 +141,9 @@ namespace dem
     bool finite_state_ = true; ///< observe(): positions and speeds finite
     std::vector<double> cf_sum_;
     std::size_t cf_samples_ = 0;
+    double fn_sum_ = 0.0, ft_sum_ = 0.0; ///< platen forces summed over the steps since the last row
+    std::size_t f_steps_ = 0;
+    void sample_platen();
     double approach_sum_ = 0.0;
     BodyAnalysis last_;
   };

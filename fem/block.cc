@@ -186,6 +186,7 @@ namespace fem
 
   void Block::setup_dofs()
   {
+    bdof_cache_.clear();
     dof_.distribute_dofs(fe_);
     const IndexSet &owned = dof_.locally_owned_dofs();
     IndexSet relevant;
@@ -990,7 +991,11 @@ namespace fem
   double Block::boundary_force(types::boundary_id b, unsigned int component) const
   {
     double f = 0;
-    for (unsigned int i : boundary_dofs(b, static_cast<int>(component)))
+    const auto key = std::make_pair(b, static_cast<int>(component));
+    auto it = bdof_cache_.find(key);
+    if (it == bdof_cache_.end())
+      it = bdof_cache_.emplace(key, boundary_dofs(b, static_cast<int>(component))).first;
+    for (unsigned int i : it->second)
       f += fext_.local_element(i) - force_.local_element(i);
     return Utilities::MPI::sum(f, comm_);
   }

@@ -33,6 +33,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -198,6 +199,8 @@ namespace fem
                            const std::function<Tensor<1, 2>(const Point<2> &, const Tensor<1, 2> &)> &traction,
                            Vec &out) const;
     std::vector<unsigned int> boundary_dofs(types::boundary_id b, int component) const;
+    /// boundary_force's dof lists (it runs every step of a sliding run); cleared by setup_dofs
+    mutable std::map<std::pair<types::boundary_id, int>, std::vector<unsigned int>> bdof_cache_;
 
     MPI_Comm comm_;
     dem::Material mat_;

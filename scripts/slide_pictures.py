@@ -32,7 +32,10 @@ def cof_picture(out):
     mean = np.array([float(r["cof_window_mean"]) for r in rows])
     frag = np.array([float(r["fragments"]) for r in rows])
     fig, ax = plt.subplots(figsize=(9, 4.5))
-    ax.plot(s, cof, lw=0.6, color="0.6", label="COF")
+    ax.plot(s, cof, lw=0.5, color="0.75", label="COF at the output step")
+    if "cof_interval" in rows[0]:
+        ci = np.array([float(r["cof_interval"]) for r in rows])
+        ax.plot(s, ci, lw=0.7, color="0.35", label="COF over the output interval")
     ax.plot(s, mean, lw=2, color="C0", label="COF, window mean (100 points)")
     ax.set_xlabel("sliding distance (um)")
     ax.set_ylabel("COF = F_x / F_n")
@@ -49,8 +52,9 @@ def cof_picture(out):
     if summary.get("stage_III_reached"):
         ax.axhline(summary["mean_cof_stage_III"], color="k", ls="--", lw=1,
                    label="stage III mean %.3f" % summary["mean_cof_stage_III"])
-    ax.set_title("%s, %s: %d elements" % (summary.get("model", ""), summary.get("plane_state", ""),
-                                         summary["elements"]))
+    ax.set_title("%s, %s: %d elements; stages %s" % (summary.get("model", ""),
+                 summary.get("plane_state", ""), summary["elements"],
+                 summary.get("stages", "?").split(" (")[0]), fontsize=9)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper right", fontsize=8)
@@ -115,14 +119,6 @@ def main():
     out = sys.argv[1]
     cof_picture(out)
     summary = json.load(open(os.path.join(out, "summary.json")))
-    # stage boundaries (green, as in the paper's Fig. 6) and the stage III mean
-    for key in ("stage_I_end_m", "stage_III_start_m"):
-        x = summary.get(key, 0.0) * 1e6
-        if 0.0 < x < s[-1]:
-            ax.axvline(x, color="green", lw=1.2)
-    if summary.get("stage_III_reached"):
-        ax.axhline(summary["mean_cof_stage_III"], color="k", ls="--", lw=1,
-                   label="stage III mean %.3f" % summary["mean_cof_stage_III"])
     d = summary["element_size_m"]
     for h5 in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
         zone_picture(out, h5, d, summary)

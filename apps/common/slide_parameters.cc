@@ -46,6 +46,11 @@ namespace app
                         "0 = off). It absorbs the fine part of the waves the band would send back "
                         "(1e9: the wave gates hold at 30 deg, 4 h) and costs a long wave < 1e-3 of "
                         "its energy; the coupling is stable without it (docs/coupling.md).");
+      prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
+                        "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
+                        "factorisation; lumped: the multiplier matrix replaced by its row sums (one "
+                        "diagonal solve, the constraint met only in part; its error: "
+                        "docs/coupling.md).");
       prm.declare_entry("FE growth ratio", num(c.growth_ratio), Patterns::Double(1, 4),
                         "Ratio of successive FE cell heights away from the band, 1..4.");
       prm.declare_entry("FE max cell size", num(c.max_cell), Patterns::Double(0),
@@ -150,6 +155,7 @@ namespace app
       c.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
                                                        : coupling::WeightShape::linear;
       c.fine_damping = prm.get_double("Fine damping");
+      c.lumped = prm.get("Multiplier solve") == "lumped";
       c.growth_ratio = prm.get_double("FE growth ratio");
       c.max_cell = prm.get_double("FE max cell size");
       c.safe_distance = prm.get_double("Safe distance");

@@ -142,7 +142,8 @@ namespace
 
   VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0,
                                     double amplitude = 0.02,
-                                    coupling::WeightShape shape = coupling::WeightShape::linear)
+                                    coupling::WeightShape shape = coupling::WeightShape::linear,
+                                    bool lumped = false)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -159,6 +160,7 @@ namespace
             });
     c.hs->at_half_step = half_step;
     c.hs->fine_damping = fine_damping;
+    c.hs->lumped = lumped;
     VibrationResult r{};
     r.g0 = c.hs->correct_velocities();
     r.r0 = c.hs->residual();
@@ -264,9 +266,10 @@ namespace
     std::printf("coupled vibration, constraint on %s-step velocities, fine damping %.3g 1/s: "
                 "initial |g| %.3g (residual after %.3g); %d steps at dt %.3g s: residual <= %.3g, "
                 "energy error <= %.3g (end %+.3g, max %+.3g; with central differences' kinetic "
-                "energy for both %.3g; damped %.3g), momentum drift %.3g of sum m|v|\n",
+                "energy for both %.3g; damped %.3g), momentum drift %.3g of sum m|v|%s\n",
                 half_step ? "half" : "full", fine_damping, r.g0, r.r0, steps, c.dem.dt(), r.worst_r,
-                r.worst_e, r.e_end, r.e_max, r.worst_cd, r.damped, r.worst_p);
+                r.worst_e, r.e_end, r.e_max, r.worst_cd, r.damped, r.worst_p,
+                lumped ? " (lumped multipliers)" : "");
     return r;
   }
 } // namespace
@@ -362,6 +365,31 @@ TEST(Handshake, CosineWeightsKeepTheirEnergyToo)
   EXPECT_LT(c.worst_p, 1e-10);
   EXPECT_LT(c.worst_cd, 1e-4);
   EXPECT_LT(c.worst_e, 5e-4);
+}
+
+// The lumped multiplier solve (an option, Handshake::lumped) on the same vibration as
+// the exact one: momentum is still conserved to rounding, the constraint is met only
+// in part, and the motion loses energy. The bounds are the measured values with a
+// margin of about 2 (they record the option's error; the exact solve is the default).
+TEST(Handshake, LumpedMultipliersHaveAMeasuredError)
+{
+  const int steps = 4000;
+  const VibrationResult x = coupled_vibration(true, steps);
+  const VibrationResult l =
+      coupled_vibration(true, steps, 0.0, 0.02, coupling::WeightShape::linear, true);
+  std::printf("exact vs lumped multipliers, %d steps: residual %.3g vs %.3g, conserved energy "
+              "error %.3g vs %.3g, momentum %.3g vs %.3g\n",
+              steps, x.worst_r, l.worst_r, x.worst_cd, l.worst_cd, x.worst_p, l.worst_p);
+  EXPECT_LT(l.worst_p, 1e-10); // momentum: equal column sums, whatever the multipliers
+  EXPECT_GT(l.worst_r, 1e3 * x.worst_r); // the lumped solve does not meet the constraint
+  // measured: residual 7.8e-2 of max |q v| (exact 9e-16); the conserved energy falls by
+  // 5.1 % in 4000 steps (exact 5.9e-7) and never rises above E0 by more than 5.5e-5 (the
+  // integer-step oscillation): the part of the constraint left unmet each step is
+  // taken out of the motion, so the lumped solve is dissipative, not unstable
+  EXPECT_LT(l.worst_r, 0.15);
+  EXPECT_LT(l.worst_cd, 0.1);
+  EXPECT_LT(l.e_max, 1e-3);
+  EXPECT_LT(l.e_end, 0.0);
 }
 
 // The overlap is elastic (DESIGN.md 6): under a uniform strain past yield, the

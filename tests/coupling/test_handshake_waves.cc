@@ -222,7 +222,9 @@ TEST(HandshakeWaves, HighFrequencyBurstKnownGap)
   EXPECT_LT(s9.reflected_reference, 0.5 * s0.reflected_reference);
   EXPECT_LT(s9.reflected_reference, 0.2); // measured 0.15
   if (std::getenv("FDC_KNOWN_GAPS"))
+  {
     EXPECT_LT(s9.reflected_reference, 2e-2);
+  }
 }
 
 // Diagnostic (FDC_BASELINE=1): the same FE -> DEM packets in a pure FE column

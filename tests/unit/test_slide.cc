@@ -253,6 +253,52 @@ namespace
     }
   }
 
+  // The interval COF is the ratio of the platen forces averaged over every step of the
+  // output interval: a twin run stepped by hand (System::step and the platen group's
+  // reaction after each step) gives the same means to round-off, and the window mean
+  // averages cof_interval.
+  TEST(Slide, IntervalCofAveragesThePlatenForcesOverEveryStep)
+  {
+    dem::SlideRun a = small_run(dem::PlaneState::plane_stress);
+    dem::SlideRun b = small_run(dem::PlaneState::plane_stress);
+    const auto &gb = b.sys.groups[b.scene.platen];
+    std::size_t rows = 0, checked = 0;
+    double spread = 0.0; // how far the point samples stray from the interval means
+    while (!a.done())
+    {
+      a.step_to_next_output();
+      double fn = 0, ft = 0;
+      std::size_t n = 0;
+      while (b.sys.time < a.sys.time - 0.5 * b.sys.dt())
+      {
+        b.sys.step();
+        fn += gb.reaction_y, ft += gb.reaction_x, ++n;
+      }
+      const dem::SlideRow &r = a.observe();
+      ++rows;
+      ASSERT_EQ(b.sys.step_count, a.sys.step_count);
+      if (n == 0)
+        continue;
+      // the same additions in the same order: equal to the last bit
+      EXPECT_EQ(r.fn_interval, fn / static_cast<double>(n));
+      EXPECT_EQ(r.ft_interval, ft / static_cast<double>(n));
+      if (r.fn_interval > 0.01 * a.scene_prm.pressure * a.scene.area)
+      {
+        EXPECT_DOUBLE_EQ(r.cof_interval, r.ft_interval / r.fn_interval);
+        spread = std::max(spread, std::abs(r.cof - r.cof_interval));
+        ++checked;
+      }
+      double sum = 0;
+      const std::size_t w = std::min<std::size_t>(a.run_prm.cof_window, a.rows.size());
+      for (std::size_t k = a.rows.size() - w; k < a.rows.size(); ++k)
+        sum += a.rows[k].cof_interval;
+      EXPECT_DOUBLE_EQ(r.cof_mean, sum / static_cast<double>(w));
+    }
+    std::printf("%zu rows, %zu with a loaded platen; largest |point COF - interval COF| %.3f\n",
+                rows, checked, spread);
+    EXPECT_GT(checked, 3u);
+  }
+
   TEST(Slide, BadSceneInputIsRefusedWithTheParameterName)
   {
     dem::Material m = test::bronze();
