@@ -370,7 +370,17 @@ namespace dem
         }
         const double k0 = p.k_link[k];
         const double k1 = std::min(1.0, k0 + (dwa + dwb) / ip.weld_work(-sig));
-        set_k(k1, energy.welding);
+        // The newly bonded area keeps the traction it carried (2026-12-12): the
+        // effective shear k t + (1 - k) tau_f is continuous across the increment
+        // (weld_increment, bond_law.h). Before, the new area took the bonded
+        // part's t: while k is small the element's return limits only k t, t reaches
+        // sigma_y / k (up to 4e10 Pa in the quick scene), and an increment of k
+        // multiplied the joint's traction and stored energy (one weld completing from
+        // k = 0.024 booked 3.9e-8 J, 10 % of the run's work, docs/sliding.md).
+        const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+        weld_increment(k0, k1, tf, ta, tb);
+        p.k_link[k] = k1;
+        energy.welding += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
         bonds.welded_area += (k1 - k0) * p.area0[k];
         if (k1 >= 1.0)
           link_events_.push_back(k);

@@ -1,5 +1,6 @@
 // Contact, cold welding and fracture (issue 3; DESIGN.md 3.7, 3.8).
 #include "bond_helpers.h"
+#include "dem/bond_law.h"
 #include "lattice_helpers.h"
 
 #include <gtest/gtest.h>
@@ -409,3 +410,32 @@ namespace
   INSTANTIATE_TEST_SUITE_P(PlaneState, Bonds,
                            ::testing::Values(PlaneState::plane_stress, PlaneState::plane_strain));
 } // namespace
+
+// A welding increment keeps the joint's traction (dem::weld_increment): the effective
+// shear k t + (1 - k) tau_f is the same at k0 and at k1, for a bonded shear far above
+// the friction state (what small k lets the bonded part reach: t ~ sigma_y / k) and
+// for the completing increment k1 = 1. Before this rule the new area took the bonded
+// part's t, and one weld completing from k = 0.024 with t = -4.1e10 Pa multiplied the
+// joint's shear by 40 and booked 3.9e-8 J (10 % of the quick scene's work) in one step.
+TEST(Bonds, WeldingIncrementKeepsTheJointsTraction)
+{
+  struct Case
+  {
+    double k0, k1, tau_f, ta, tb;
+  };
+  for (const Case c : {Case{0.0237, 1.0, -1.5e8, -4.06e10, -4.0e10}, Case{0.0373, 0.0999, 1.94e8, 9.64e9, 1.04e10},
+                       Case{0.5, 0.6, 0.0, 3e8, 2e8}, Case{0.0, 0.01, 1e8, 0.0, 0.0}})
+  {
+    double sa = -5e8, sb = -5e8, ta0 = c.ta, tb0 = c.tb, ta1 = c.ta, tb1 = c.tb;
+    dem::weld_increment(c.k0, c.k1, c.tau_f, ta1, tb1);
+    double s0a = sa, s0b = sb, s1a = sa, s1b = sb;
+    dem::effective_sides(c.k0, c.tau_f, s0a, s0b, ta0, tb0);
+    dem::effective_sides(c.k1, c.tau_f, s1a, s1b, ta1, tb1);
+    // the same effective shear on both sides to rounding of the largest term
+    const double scale = std::abs(c.k0 * c.ta) + std::abs(c.tau_f) + 1.0;
+    EXPECT_NEAR(ta1, ta0, 1e-12 * scale);
+    EXPECT_NEAR(tb1, tb0, 1e-12 * scale);
+    EXPECT_EQ(s1a, s0a); // compression: the contact's normal sides, untouched
+    EXPECT_EQ(s1b, s0b);
+  }
+}
