@@ -296,6 +296,8 @@ def pareto(study, rows, plt):
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     front, best = [], float("inf")
     for xv, yv, r in sorted(pts, key=lambda p: (p[0], p[1])):
+        if r["variant"] in study["noise"]:
+            continue # repeats of the reference: the noise floor, not a configuration
         if yv < best:
             front.append((xv, yv))
             best = yv
@@ -304,7 +306,8 @@ def pareto(study, rows, plt):
         return f"{r['variant']}: " + ", ".join(str(r.get(e)) for e, _ in study["sweeps"])
 
     for k, (xv, yv, r) in enumerate(sorted(pts, key=lambda p: p[0])):
-        ax.plot([xv], [max(yv, 1e-4)], "o", color="tab:blue")
+        noisy = r["variant"] in study["noise"]
+        ax.plot([xv], [max(yv, 1e-4)], "s" if noisy else "o", color="0.5" if noisy else "tab:blue")
         ax.annotate(label(r), (xv, max(yv, 1e-4)), fontsize=7,
                     xytext=(6, 6 if k % 2 == 0 else -12), textcoords="offset points")
     bad = [label(r) for r in rows if r["status"] != "stable"]
