@@ -50,7 +50,8 @@ namespace
     os.precision(10);
     const auto &e = r.energy;
     os << r.time << ',' << r.distance << ',' << r.fn << ',' << r.ft << ',' << r.cof << ','
-       << r.fn_interval << ',' << r.ft_interval << ',' << r.cof_interval << ',' << r.cof_mean << ',' << r.fragments << ',' << r.load_carrying << ',' << r.rolling << ','
+       << r.fn_interval << ',' << r.ft_interval << ',' << r.cof_interval << ',' << r.cof_mean
+       << ',' << r.fragments << ',' << r.load_carrying << ',' << r.rolling << ','
        << r.wedges << ',' << r.transfer << ',' << r.mean_fragment_elements << ','
        << r.lower_in_upper << ',' << r.upper_in_lower << ',' << r.pairs.linked << ','
        << r.pairs.welding << ',' << r.pairs.breaking << ',' << r.pairs.unlinked << ','

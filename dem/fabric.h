@@ -8,7 +8,7 @@
 namespace dem
 {
   /// A symmetric 2x2 tensor (xx, xy, yy).
-  struct SymInverse
+  struct Sym2
   {
     double xx = 0.0, xy = 0.0, yy = 0.0;
   };
@@ -26,9 +26,9 @@ namespace dem
   /// Pseudo-inverse of the symmetric fabric (a, b; b, c): the inverse if both
   /// eigenvalues exceed the cut-off, else the inverse on the larger eigenvector only,
   /// zero if neither does.
-  inline SymInverse fabric_pseudo_inverse(double a, double b, double c)
+  inline Sym2 fabric_pseudo_inverse(double a, double b, double c)
   {
-    SymInverse r;
+    Sym2 r;
     if (a + c <= 0.0)
       return r;
     const double tr = a + c, df = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
@@ -73,13 +73,23 @@ namespace dem
     a = na, b = nb, c = nc;
   }
 
-  /// Largest eigenvalue of sym(inv . F): what sigma_hat = inv S makes of a uniform
-  /// normal stress of 1 on every side of fabric F = (fxx, fxy; fxy, fyy).
-  inline double shift_gain(const SymInverse &inv, double fxx, double fxy, double fyy)
+  /// sym(inv . F): what sigma_hat = inv S makes of a uniform normal stress of 1 on
+  /// every side of fabric F = (fxx, fxy; fxy, fyy) (the identity on the fabric's span
+  /// for a consistent recovery).
+  inline Sym2 shift_response(const Sym2 &inv, double fxx, double fxy, double fyy)
   {
-    const double pxx = inv.xx * fxx + inv.xy * fxy;
-    const double pyy = inv.xy * fxy + inv.yy * fyy;
-    const double pxy = 0.5 * ((inv.xx * fxy + inv.xy * fyy) + (inv.xy * fxx + inv.yy * fxy));
-    return 0.5 * (pxx + pyy) + std::sqrt(0.25 * (pxx - pyy) * (pxx - pyy) + pxy * pxy);
+    Sym2 p;
+    p.xx = inv.xx * fxx + inv.xy * fxy;
+    p.yy = inv.xy * fxy + inv.yy * fyy;
+    p.xy = 0.5 * ((inv.xx * fxy + inv.xy * fyy) + (inv.xy * fxx + inv.yy * fxy));
+    return p;
+  }
+
+  /// Largest eigenvalue of shift_response(inv, F): how much the recovery amplifies a
+  /// uniform side shift.
+  inline double shift_gain(const Sym2 &inv, double fxx, double fxy, double fyy)
+  {
+    const Sym2 p = shift_response(inv, fxx, fxy, fyy);
+    return 0.5 * (p.xx + p.yy) + std::sqrt(0.25 * (p.xx - p.yy) * (p.xx - p.yy) + p.xy * p.xy);
   }
 } // namespace dem

@@ -50,7 +50,7 @@ namespace dem
     out.window_used = w;
     // centred moving mean over full windows: m[i] for i in [h, n - w + h]
     const std::size_t h = w / 2;
-    std::vector<double> prefix(n + 1, 0.0), suffix_mean(n, 0.0);
+    std::vector<double> prefix(n + 1, 0.0);
     std::vector<double> ps(n + 1, 0.0), pss(n + 1, 0.0), psc(n + 1, 0.0), pcc(n + 1, 0.0);
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -60,11 +60,13 @@ namespace dem
       psc[i + 1] = psc[i] + s[i] * c[i];
       pcc[i + 1] = pcc[i] + c[i] * c[i];
     }
-    // standard deviation of c over [j, n)
+    // mean and standard deviation of c over [j, n)
+    auto mean_from = [&](std::size_t j)
+    { return (prefix[n] - prefix[j]) / static_cast<double>(n - j); };
     auto sd_from = [&](std::size_t j)
     {
-      const double k = static_cast<double>(n - j), cm = (prefix[n] - prefix[j]) / k;
-      return std::sqrt(std::max(0.0, (pcc[n] - pcc[j]) / k - cm * cm));
+      const double cm = mean_from(j);
+      return std::sqrt(std::max(0.0, (pcc[n] - pcc[j]) / static_cast<double>(n - j) - cm * cm));
     };
     // change of the least-squares line through c over [j, n) across that range
     auto fitted_change = [&](std::size_t j)
@@ -79,8 +81,6 @@ namespace dem
     std::vector<double> m(n, 0.0);
     for (std::size_t i = first; i <= last; ++i)
       m[i] = (prefix[i - h + w] - prefix[i - h]) / static_cast<double>(w);
-    for (std::size_t j = 0; j < n; ++j)
-      suffix_mean[j] = (prefix[n] - prefix[j]) / static_cast<double>(n - j);
     // the largest deviation of m from a level over [j, last], from the running max/min
     std::vector<double> mmax(n, -1e300), mmin(n, 1e300);
     for (std::size_t i = last + 1; i-- > first;)
@@ -100,7 +100,7 @@ namespace dem
       // for a long stage and makes a short one harder to call steady, as it should)
       // (a band narrower than the noise allowance cannot be resolved: such a j is
       // not called steady, and the window that would resolve it is reported)
-      const double M = suffix_mean[j], band = prm.band * std::abs(M);
+      const double M = mean_from(j), band = prm.band * std::abs(M);
       const double noise = 3.0 * sd_from(j) / std::sqrt(static_cast<double>(w));
       if (noise > band)
       {
@@ -124,7 +124,7 @@ namespace dem
       if (m[i] > m[jp])
         jp = i;
     // distinct: above the stationary level by the band plus three standard errors of m
-    const double level = out.steady_found ? suffix_mean[j3] : m[last];
+    const double level = out.steady_found ? mean_from(j3) : m[last];
     const double peak_noise = 3.0 * sd_from(0) / std::sqrt(static_cast<double>(w));
     out.peak_found = jp > first && m[jp] - level > prm.band * std::abs(level) + peak_noise;
     const std::size_t j1 = out.peak_found ? jp : 0;

@@ -678,7 +678,7 @@ namespace dem
       }
       // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped):
       // the reference fabric of the lattice pairs plus the current one of the contacts
-      SymInverse inv = fabric_pseudo_inverse(fa, fb, fc);
+      Sym2 inv = fabric_pseudo_inverse(fa, fb, fc);
       // Guard (2026-12-12): G holds reference normals, the tractions S and the fabric F
       // current ones. An element with few links that is strongly distorted (debris)
       // can get G^-1 F far from a projection: a uniform side shift comes back
@@ -702,11 +702,8 @@ namespace dem
       tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
       // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
       // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
-      const double pxx = ixx * acc_[k].fxx + ixy * acc_[k].fxy;
-      const double pyy = ixy * acc_[k].fxy + iyy * acc_[k].fyy;
-      const double pxy =
-          0.5 * ((ixx * acc_[k].fxy + ixy * acc_[k].fyy) + (ixy * acc_[k].fxx + iyy * acc_[k].fxy));
-      const double Pxx = pxx, Pyy = pyy, Pxy = pxy;
+      const Sym2 P = shift_response(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
+      const double Pxx = P.xx, Pyy = P.yy, Pxy = P.xy;
       if (material.plasticity && !e.elastic[k])
       {
         double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;

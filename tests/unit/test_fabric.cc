@@ -29,7 +29,7 @@ namespace
   {
     double a, b, c;
     fabric_of({0.0, pi / 3, 2 * pi / 3, pi, 4 * pi / 3, 5 * pi / 3}, 0.3, a, b, c);
-    const dem::SymInverse inv = dem::fabric_pseudo_inverse(a, b, c);
+    const dem::Sym2 inv = dem::fabric_pseudo_inverse(a, b, c);
     // six sides of weight 1/3: sum n (x) n = 3 I, so F = I to round-off
     EXPECT_NEAR(inv.xx, 1.0, 1e-14);
     EXPECT_NEAR(inv.yy, 1.0, 1e-14);
