@@ -1,8 +1,12 @@
 #include "coupling/fe_points.h"
 
+#include <deal.II/base/quadrature.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/matrix_free/fe_point_evaluation.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace coupling
 {
@@ -12,12 +16,15 @@ namespace coupling
   {
   }
 
-  void FEPoints::reinit(const std::vector<Point<2>> &points)
+  void FEPoints::reinit(const std::vector<Point<2>> &points, const std::string &what)
   {
     n_points_ = points.size();
     rpe_.reinit(points, block_.triangulation(), block_.mapping());
-    if (!rpe_.all_points_found())
-      throw std::invalid_argument("coupling::FEPoints: a point lies outside the FE mesh (the "
+    // collective: a point another rank could not place fails every rank
+    const unsigned int lost =
+        Utilities::MPI::max(rpe_.all_points_found() ? 0u : 1u, block_.communicator());
+    if (lost)
+      throw std::invalid_argument("coupling: " + what + " lies outside the FE mesh (the "
                                   "overlap band must lie inside the FE block)");
   }
 
@@ -116,5 +123,65 @@ namespace coupling
         });
     block_.condense_vector(out);
     out.compress(VectorOperation::add);
+  }
+
+  void FEPoints::shape_data(std::vector<PointShape> &out) const
+  {
+    const auto &fe = block_.dof_handler().get_fe();
+    if (fe.n_components() != 2 || fe.dofs_per_cell != 8)
+      throw std::logic_error("coupling::FEPoints::shape_data: a vector Q1 element expected");
+    std::vector<PointShape> values, buffer;
+    std::vector<types::global_dof_index> g(fe.dofs_per_cell);
+    rpe_.evaluate_and_process<PointShape>(
+        values, buffer,
+        [&](const ArrayView<PointShape> &vals,
+            const typename Utilities::MPI::RemotePointEvaluation<2>::CellData &cd)
+        {
+          for (unsigned int c = 0; c < cd.cells.size(); ++c)
+          {
+            const CellIt cell = dof_cell(block_, cd.cells[c]);
+            cell->get_dof_indices(g);
+            const unsigned int first = cd.reference_point_ptrs[c];
+            const unsigned int n = cd.reference_point_ptrs[c + 1] - first;
+            const std::vector<Point<2>> ref(cd.reference_point_values.begin() + first,
+                                            cd.reference_point_values.begin() + first + n);
+            // set-up only (once per coupled run): an FEValues per cell is cheap enough
+            FEValues<2> fv(block_.mapping(), fe, Quadrature<2>(ref),
+                           update_values | update_gradients);
+            fv.reinit(cell);
+            const Point<2> centre = cell->center();
+            for (unsigned int q = 0; q < n; ++q)
+            {
+              PointShape &ps = vals[first + q];
+              ps = PointShape();
+              ps.cell_x = centre[0], ps.cell_y = centre[1];
+              for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
+              {
+                const auto ci = fe.system_to_component_index(i);
+                if (ci.first != 0)
+                  continue;
+                for (unsigned int j = 0; j < fe.dofs_per_cell; ++j)
+                  if (fe.system_to_component_index(j) == std::make_pair(1u, ci.second))
+                    ps.dof_y[ps.n] = g[j];
+                ps.dof_x[ps.n] = g[i];
+                ps.phi[ps.n] = fv.shape_value(i, q);
+                ps.gx[ps.n] = fv.shape_grad(i, q)[0];
+                ps.gy[ps.n] = fv.shape_grad(i, q)[1];
+                ++ps.n;
+              }
+            }
+          }
+        });
+    const auto &ptr = rpe_.get_point_ptrs();
+    out.resize(n_points_);
+    for (std::size_t k = 0; k < n_points_; ++k)
+    {
+      unsigned int best = ptr[k];
+      for (unsigned int j = ptr[k] + 1; j < ptr[k + 1]; ++j)
+        if (std::make_pair(values[j].cell_y, values[j].cell_x) <
+            std::make_pair(values[best].cell_y, values[best].cell_x))
+          best = j;
+      out[k] = values[best];
+    }
   }
 } // namespace coupling

@@ -1,8 +1,6 @@
 #include "coupling/handshake.h"
 
-#include <deal.II/base/quadrature.h>
-#include <deal.II/fe/fe_values.h>
-#include <deal.II/grid/grid_tools.h>
+#include "coupling/fe_points.h"
 
 #include <cmath>
 #include <map>
@@ -12,51 +10,51 @@ namespace coupling
 {
   namespace
   {
-    /// The FE cell around (x, y) and, for each of its nodes, the local x and y
-    /// entries (periodic masters), N and its gradient there. skip_zero: leave
-    /// out nodes with N = 0 (a point on a face: the nodes across it).
+    /// The nodes of the FE cell a point lies in: the local x and y entries
+    /// (periodic masters), N and its gradient there. skip_zero: leave out nodes
+    /// with N = 0 (a point on a face: the nodes across it).
     struct Located
     {
       int n = 0;
       unsigned int ex[4], ey[4];
       double phi[4], gx[4], gy[4];
     };
-    Located locate(const fem::Block &fe, const dem::Box &box, double x, double y,
-                   bool skip_zero, const char *what)
+
+    /// Locates points (DEM reference positions, wrapped into the periodic
+    /// block) through RemotePointEvaluation (FEPoints::shape_data): the cell
+    /// may be on any rank. The global dofs are mapped to this rank's entries.
+    std::vector<Located> locate(const fem::Block &fe, const dem::Box &box,
+                                const std::vector<dealii::Point<2>> &at, bool skip_zero,
+                                const char *what)
     {
-      const auto &dof = fe.dof_handler();
-      const auto &fel = dof.get_fe();
-      const auto &part = *fe.velocity().get_partitioner();
+      std::vector<dealii::Point<2>> pts(at);
       if (box.periodic_x && box.lx > 0)
-        x -= box.lx * std::floor(x / box.lx);
-      const auto found =
-          dealii::GridTools::find_active_cell_around_point(fe.mapping(), dof, dealii::Point<2>(x, y));
-      if (found.first.state() != dealii::IteratorState::valid)
-        throw std::invalid_argument(std::string("coupling::Handshake: ") + what +
-                                    " lies outside the FE block");
-      std::vector<dealii::types::global_dof_index> g(fel.dofs_per_cell);
-      found.first->get_dof_indices(g);
-      dealii::FEValues<2> fv(fe.mapping(), fel,
-                             dealii::Quadrature<2>(std::vector<dealii::Point<2>>{found.second}),
-                             dealii::update_values | dealii::update_gradients);
-      fv.reinit(found.first);
-      Located l;
-      for (unsigned int i = 0; i < fel.dofs_per_cell; ++i)
+        for (auto &p : pts)
+          p[0] -= box.lx * std::floor(p[0] / box.lx);
+      FEPoints fp(fe);
+      fp.reinit(pts, what);
+      std::vector<PointShape> shapes;
+      fp.shape_data(shapes);
+      const auto &part = *fe.velocity().get_partitioner();
+      std::vector<Located> out(shapes.size());
+      for (std::size_t k = 0; k < shapes.size(); ++k)
       {
-        const auto ci = fel.system_to_component_index(i);
-        if (ci.first != 0 || (skip_zero && std::abs(fv.shape_value(i, 0)) < 1e-12))
-          continue;
-        unsigned int iy = 0;
-        for (unsigned int j = 0; j < fel.dofs_per_cell; ++j)
-          if (fel.system_to_component_index(j) == std::make_pair(1u, ci.second))
-            iy = j;
-        l.ex[l.n] = fe.master_of(part.global_to_local(g[i]));
-        l.ey[l.n] = fe.master_of(part.global_to_local(g[iy]));
-        l.phi[l.n] = fv.shape_value(i, 0);
-        l.gx[l.n] = fv.shape_grad(i, 0)[0], l.gy[l.n] = fv.shape_grad(i, 0)[1];
-        ++l.n;
+        const PointShape &ps = shapes[k];
+        Located &l = out[k];
+        for (unsigned int i = 0; i < ps.n; ++i)
+        {
+          if (skip_zero && std::abs(ps.phi[i]) < 1e-12)
+            continue;
+          if (!part.in_local_range(ps.dof_x[i]) && !part.is_ghost_entry(ps.dof_x[i]))
+            throw std::logic_error("coupling::Handshake: an overlap FE node is not on this "
+                                   "rank (the multipliers are not distributed yet)");
+          l.ex[l.n] = fe.master_of(part.global_to_local(ps.dof_x[i]));
+          l.ey[l.n] = fe.master_of(part.global_to_local(ps.dof_y[i]));
+          l.phi[l.n] = ps.phi[i], l.gx[l.n] = ps.gx[i], l.gy[l.n] = ps.gy[i];
+          ++l.n;
+        }
       }
-      return l;
+      return out;
     }
   } // namespace
 
@@ -126,16 +124,25 @@ namespace coupling
     // when FE and DEM rows are aligned (docs/coupling.md)
     const double row = s.prm.element_size * std::sqrt(3.0) / 2.0;
     const double blo = std::min(w.fe_end(), w.dem_end()), bhi = std::max(w.fe_end(), w.dem_end());
+    std::vector<std::size_t> in_band;
+    std::vector<double> shares;
+    std::vector<dealii::Point<2>> at;
     for (std::size_t k = 0; k < s.e.size(); ++k)
     {
       const double c0 = std::max(s.e.y[k] - 0.5 * row, blo), c1 = std::min(s.e.y[k] + 0.5 * row, bhi);
       const double share = c1 > c0 ? (c1 - c0) / row : 0.0;
       if (!(share > 1e-12) || s.e.weight[k] == 0.0)
         continue;
-      const Located l = locate(fe, s.box, s.e.x[k], s.e.y[k], true, "a DEM element of the band");
+      in_band.push_back(k), shares.push_back(share), at.emplace_back(s.e.x[k], s.e.y[k]);
+    }
+    const std::vector<Located> located = locate(fe, s.box, at, true, "a DEM element of the band");
+    for (std::size_t m = 0; m < in_band.size(); ++m)
+    {
+      const std::size_t k = in_band[m];
+      const Located &l = located[m];
       BandElement b;
       b.k = k;
-      b.q = s.e.volume0[k] * share;
+      b.q = s.e.volume0[k] * shares[m];
       for (int a = 0; a < 4; ++a)
       {
         if (a >= l.n)
@@ -168,9 +175,14 @@ namespace coupling
     {
       const auto &grp = s.groups.at(static_cast<std::size_t>(pad_group));
       std::map<unsigned int, int> pnode_of;
+      std::vector<dealii::Point<2>> pad_at;
       for (std::size_t k : grp.members)
+        pad_at.emplace_back(s.e.x[k], s.e.y[k]);
+      const std::vector<Located> pad_located = locate(fe, s.box, pad_at, false, "a pad element");
+      for (std::size_t m = 0; m < grp.members.size(); ++m)
       {
-        const Located l = locate(fe, s.box, s.e.x[k], s.e.y[k], false, "a pad element");
+        const std::size_t k = grp.members[m];
+        const Located &l = pad_located[m];
         Pad pd;
         pd.k = k, pd.x0 = s.e.x[k], pd.y0 = s.e.y[k], pd.theta0 = s.e.theta[k];
         for (int a = 0; a < 4; ++a)

@@ -30,9 +30,11 @@
 // must be elastic: apply_dem_weights marks the band's elements (and pads)
 // elastic and no_fracture (welding needs contacts, which the band has none of).
 //
-// Serial for now: the FE block on one rank (the DEM is not distributed yet);
-// the constructor refuses more ranks. fe_points.h has the parallel point
-// evaluation the distributed version will use.
+// Serial for now: the FE block on one rank (the DEM is not distributed yet, and
+// the multiplier matrix is built from this rank's FE entries); the constructor
+// refuses more ranks. The point location (band elements, pads) already goes
+// through RemotePointEvaluation (FEPoints::shape_data), which finds cells on
+// any rank.
 #pragma once
 
 #include "coupling/weights.h"

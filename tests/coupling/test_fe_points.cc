@@ -4,14 +4,22 @@
 //    at random points, at mesh vertices (found in up to 4 cells) and on the
 //    periodic face x = 0;
 //  - distribute is the transpose of interpolate: sum_k f_k . (N v)(X_k) =
-//    sum_I (G^T f)_I . v_I for a random nodal field, to 1e-12 relative.
+//    sum_I (G^T f)_I . v_I for a random nodal field, to 1e-12 relative;
+//  - shape_data (the handshake's point location): the nodes, N and grad N it
+//    returns for a point of this rank, possibly from a cell of another rank,
+//    reproduce a linear field and its gradient (1e-12 relative: rounding of
+//    four-term sums), with sum N = 1; points on edges take the lowest cell;
+//    a point outside the mesh is an error on every rank that names the point.
 #include "coupling/fe_points.h"
 #include "fem_helpers.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <stdexcept>
 
 namespace
 {
@@ -115,6 +123,100 @@ TEST(FEPoints, InterpolatesLinearFieldsAndIsTheTranspose)
                 std::abs(lhs - rhs) / scale);
   EXPECT_LT(err, 1e-13);
   EXPECT_LT(std::abs(lhs - rhs), 1e-12 * scale);
+}
+
+TEST(FEPoints, ShapeDataReproducesLinearFieldsFromAnyRank)
+{
+  const fem::MeshParameters mp = mesh();
+  fem::FEMParameters fp;
+  fem::Block b(MPI_COMM_WORLD, test::bronze(), fp, mp);
+  const double a = 0.7, c = -0.4, d = 2.5e5; // v = (a + d y, c - 0.5 d y): periodic in x
+  b.set_initial({},
+                [&](const dealii::Point<2> &p)
+                {
+                  dealii::Tensor<1, 2> v;
+                  v[0] = a + d * p[1];
+                  v[1] = c - 0.5 * d * p[1];
+                  return v;
+                });
+  b.initialize();
+  // every rank's owned nodal values, by global index (a small mesh: gather all)
+  const auto &part = *b.velocity().get_partitioner();
+  std::vector<std::pair<dealii::types::global_dof_index, double>> mine;
+  for (unsigned int i = 0; i < b.velocity().locally_owned_size(); ++i)
+    mine.emplace_back(part.local_to_global(i), b.velocity().local_element(i));
+  std::map<dealii::types::global_dof_index, double> v;
+  for (const auto &r : dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, mine))
+    v.insert(r.begin(), r.end());
+
+  coupling::FEPoints fpe(b);
+  const auto pts = points(mp, b);
+  fpe.reinit(pts);
+  std::vector<coupling::PointShape> sh;
+  fpe.shape_data(sh);
+  ASSERT_EQ(sh.size(), pts.size());
+  std::vector<double> ys{mp.height}; // the row boundaries, as points() makes them
+  for (double h : b.row_heights())
+    ys.push_back(ys.back() - h);
+  double err = 0, gerr = 0, serr = 0;
+  std::size_t lowest = 0, off_rank = 0, edge_points = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+  {
+    const auto &ps = sh[k];
+    ASSERT_EQ(ps.n, 4u);
+    double vx = 0, vy = 0, gxx = 0, gyx = 0, gyy = 0, sum = 0, sgx = 0;
+    for (unsigned int i = 0; i < ps.n; ++i)
+    {
+      const double ux = v.at(ps.dof_x[i]), uy = v.at(ps.dof_y[i]);
+      vx += ps.phi[i] * ux, vy += ps.phi[i] * uy;
+      gxx += ps.gx[i] * ux, gyx += ps.gy[i] * ux, gyy += ps.gy[i] * uy;
+      sum += ps.phi[i], sgx += ps.gx[i];
+      off_rank += !part.in_local_range(ps.dof_x[i]);
+    }
+    const double ex = a + d * pts[k][1], ey = c - 0.5 * d * pts[k][1];
+    err = std::max({err, std::abs(vx - ex), std::abs(vy - ey)});
+    gerr = std::max({gerr, std::abs(gxx), std::abs(gyx - d), std::abs(gyy + 0.5 * d)});
+    serr = std::max({serr, std::abs(sum - 1.0), std::abs(sgx) * mp.face_size});
+    // a point on a row boundary (above the bottom face) lies in the cells
+    // above and below it: the lower must be taken
+    const bool on_row = pts[k][1] > 0 && std::any_of(ys.begin(), ys.end(), [&](double y)
+                                                     { return std::abs(y - pts[k][1]) < 1e-15; });
+    edge_points += on_row;
+    lowest += on_row && ps.cell_y < pts[k][1];
+  }
+  err = dealii::Utilities::MPI::max(err, MPI_COMM_WORLD) / (std::abs(a) + d * mp.height);
+  gerr = dealii::Utilities::MPI::max(gerr, MPI_COMM_WORLD) / d;
+  serr = dealii::Utilities::MPI::max(serr, MPI_COMM_WORLD);
+  const std::size_t n = dealii::Utilities::MPI::sum(pts.size(), MPI_COMM_WORLD);
+  off_rank = dealii::Utilities::MPI::sum(off_rank, MPI_COMM_WORLD);
+  lowest = dealii::Utilities::MPI::sum(lowest, MPI_COMM_WORLD);
+  edge_points = dealii::Utilities::MPI::sum(edge_points, MPI_COMM_WORLD);
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::printf("shape data: %zu points on %u rank(s), %zu node references owned by another "
+                "rank: field error %.3g, gradient error %.3g (relative), partition of unity %.3g; "
+                "%zu of %zu points on row boundaries took the cell below\n",
+                n, dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), off_rank, err, gerr,
+                serr, lowest, edge_points);
+  EXPECT_LT(err, 1e-12);
+  EXPECT_LT(gerr, 1e-12);
+  EXPECT_LT(serr, 1e-12);
+  EXPECT_GT(edge_points, 20u);
+  EXPECT_EQ(lowest, edge_points);
+  if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+    EXPECT_GT(off_rank, 0u); // the test crossed ranks
+
+  // a point outside the mesh: an error on every rank (collective), naming it
+  std::vector<dealii::Point<2>> out{dealii::Point<2>(0.5 * mp.length, 2 * mp.height)};
+  try
+  {
+    fpe.reinit(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 ? out : pts,
+               "a test point");
+    ADD_FAILURE() << "no error for a point outside the mesh";
+  }
+  catch (const std::invalid_argument &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("a test point"), std::string::npos) << e.what();
+  }
 }
 
 // A weighted block (fem::Block::set_weight): a constant weight 1/2 scales mass
