@@ -1,5 +1,5 @@
 add_library(dem STATIC
-  state.cc packing.cc system.cc interaction.cc fragments.cc specimen.cc press_shear.cc surface.cc slide_scene.cc slide.cc stages.cc io_util.cc contact_search.cc)
+  state.cc packing.cc system.cc interaction.cc fragments.cc specimen.cc press_shear.cc surface.cc slide_scene.cc slide.cc stages.cc io_util.cc contact_search.cc system_checkpoint.cc)
 target_include_directories(dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(dem PRIVATE ${FDC_WARNINGS})
 if(FDC_NATIVE)

@@ -36,6 +36,15 @@ namespace dem
     static std::vector<std::pair<int, int>> brute_force(const Elements &e, const Box &box,
                                                         double cut);
 
+    /// The search's state, for checkpoints (dem/checkpoint.h): when it rebuilds
+    /// next depends on the positions at the last rebuild.
+    template <class Archive>
+    void checkpoint(Archive &ar)
+    {
+      ar(skin_), ar(cut_), ar(rebuilds_), ar(max_disp_), ar(x0_), ar(y0_), ar(candidates_);
+      ar(head_), ar(next_);
+    }
+
   private:
     void rebuild(const Elements &e, const Box &box);
 

@@ -292,4 +292,25 @@ namespace dem
     rows.push_back(r);
     return rows.back();
   }
+
+  template <class Archive>
+  void SlideRun::checkpoint(Archive &ar)
+  {
+    ar.section("dem::SlideRun");
+    ar(rows), ar(reach_lower), ar(reach_upper), ar(distance_), ar(next_out_), ar(platen_y0_);
+    ar(fastest_), ar(finite_state_), ar(cf_sum_), ar(cf_samples_), ar(fn_sum_), ar(ft_sum_);
+    ar(f_steps_), ar(approach_sum_);
+  }
+
+  void SlideRun::save(CheckpointWriter &w) const
+  {
+    sys.save(w);
+    const_cast<SlideRun *>(this)->checkpoint(w);
+  }
+
+  void SlideRun::load(CheckpointReader &r)
+  {
+    sys.load(r);
+    checkpoint(r);
+  }
 } // namespace dem

@@ -128,12 +128,19 @@ namespace dem
     /// Press only: contact_forces() in bins of 2 d and the approach, averaged over
     /// the output rows of the last tenth of the run.
     std::vector<double> mean_contact_forces() const;
+    /// The run's state (the system's and the observers': rows, reach, interval
+    /// sums), for checkpoints. Load into a run built from the same parameters;
+    /// Run/Sliding distance may differ (a continued run may go further).
+    void save(CheckpointWriter &w) const;
+    void load(CheckpointReader &r);
     double mean_approach() const
     {
       return cf_samples_ ? approach_sum_ / static_cast<double>(cf_samples_) : 0.0;
     }
 
   private:
+    template <class Archive>
+    void checkpoint(Archive &ar);
     void update_reach();
     double distance_ = 0.0, t_end_ = 0.0, dt_out_ = 0.0, next_out_ = 0.0;
     double platen_y0_ = 0.0;

@@ -57,6 +57,20 @@ namespace dem
     /// Keeps the elements with keep[k] != 0, in order (before pairs are made;
     /// n_local becomes the new size).
     void compact(const std::vector<char> &keep);
+
+    /// Every array, for checkpoints (dem/checkpoint.h); a new array goes here too.
+    template <class Archive>
+    void checkpoint(Archive &ar)
+    {
+      ar(n_local);
+      ar(gid), ar(origin), ar(group);
+      ar(x), ar(y), ar(vx), ar(vy), ar(theta), ar(omega), ar(dx), ar(dy), ar(dtheta);
+      ar(fx), ar(fy), ar(torque);
+      ar(radius), ar(volume0), ar(mass), ar(inv_mass), ar(inertia), ar(inv_inertia);
+      ar(weight), ar(vol_weight);
+      ar(sxx), ar(syy), ar(sxy), ar(szz), ar(eps_p), ar(w_plastic), ar(ln_j), ar(eps_zz_p);
+      ar(p_side), ar(volume_measure), ar(no_fracture), ar(elastic);
+    }
   };
 
   /// Life of a pair (DESIGN.md 3.2): unlinked -> welding -> linked -> breaking ->
@@ -107,5 +121,14 @@ namespace dem
                             double r);
     /// Keeps the pairs with keep[k] != 0, in order.
     void compact(const std::vector<char> &keep);
+
+    /// Every array, for checkpoints (dem/checkpoint.h); a new array goes here too.
+    template <class Archive>
+    void checkpoint(Archive &ar)
+    {
+      ar(i), ar(j), ar(stage), ar(k_link), ar(area0), ar(weight), ar(q_ij), ar(q_ji);
+      ar(s_ij), ar(s_ji), ar(t_ij), ar(t_ji), ar(w_ij), ar(w_ji), ar(eps_fract), ar(tau_f);
+      ar(w_onset), ar(r_onset), ar(xref), ar(yref), ar(nx), ar(ny), ar(r);
+    }
   };
 } // namespace dem

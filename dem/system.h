@@ -7,6 +7,7 @@
 
 #include "boundary.h"
 #include "box.h"
+#include "checkpoint.h"
 #include "contact_search.h"
 #include "hardening.h"
 #include "packing.h"
@@ -158,6 +159,14 @@ namespace dem
     /// Assigns a group to its members (sets e.group) and returns its index.
     std::size_t add_group(const BoundaryGroup &g);
 
+    /// The whole state (checkpoint.h): elements, pairs, groups' motion, counters,
+    /// the contact search and every array a step carries over to the next. Load
+    /// into a system set up from the same scene (setup() done); the run then
+    /// continues exactly as the saved one would have. Throws std::runtime_error
+    /// if the checkpoint is of another scene (its element count or time step).
+    void save(CheckpointWriter &w) const;
+    void load(CheckpointReader &r);
+
     EnergyReport energy_report() const;
     double kinetic_energy() const;
     double elastic_energy() const;
@@ -174,6 +183,8 @@ namespace dem
     double side_equivalent_stress(std::size_t k, int side) const;
 
   private:
+    template <class Archive>
+    void checkpoint(Archive &ar);
     void reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const;
     void lattice_add(std::size_t k, int sign);
     double local_energy(const std::vector<std::size_t> &elements);
