@@ -6,13 +6,20 @@
 // fragments.csv, snapshot_NNNN.h5 + snapshots.xdmf (ParaView), summary.json and PNG
 // pictures (scripts/slide_pictures.py).
 //
-//   coupled_slide [--pilot] [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
+//   coupled_slide [--pilot | --restart] [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
 //   --pilot: a short pure-DEM run (Run/Pilot fraction of the slide) into
 //   OUTPUT_DIR/pilot that prints the recommended DEM layer and the full run's cost
+//   --restart: continue from OUTPUT_DIR/checkpoint.bin (Output/Checkpoint
+//   interval, Run/Wall time limit) bit for bit; the parameters must be those of
+//   the run that wrote it, but Output/*, Run/Sliding distance (a longer one
+//   continues the run further), Run/Max steps and Run/Wall time limit.
+//   Exit codes: 0 done, 1 error, 2 usage error, 3 stopped at Run/Wall time limit
+//   with a checkpoint (run again with --restart).
 #include "apps/common/cli.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/slide_parameters.h"
 #include "coupling/coupled_slide.h"
+#include "dem/checkpoint.h"
 #include "dem/io_util.h"
 #include "dem/json.h"
 #include "dem/slide.h"
@@ -22,17 +29,80 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 namespace
 {
+  /// The parameters a restart must share with the run that wrote the checkpoint,
+  /// one "Sub/Name = value" a line, sorted: all but Output/*, Run/Sliding
+  /// distance, Run/Max steps, Run/Wall time limit and Run/Pilot fraction.
+  std::string restart_settings(const dealii::ParameterHandler &prm)
+  {
+    std::ostringstream os;
+    prm.print_parameters(os, dealii::ParameterHandler::ShortPRM);
+    std::istringstream is(os.str());
+    std::vector<std::string> path, lines;
+    std::string line;
+    auto trim = [](std::string s)
+    {
+      const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+    };
+    while (std::getline(is, line))
+    {
+      line = trim(line);
+      if (line.rfind("subsection ", 0) == 0)
+        path.push_back(trim(line.substr(11)));
+      else if (line == "end" && !path.empty())
+        path.pop_back();
+      else if (line.rfind("set ", 0) == 0)
+      {
+        const auto eq = line.find('=');
+        if (eq == std::string::npos)
+          continue;
+        std::string full;
+        for (const auto &s : path)
+          full += s + "/";
+        full += trim(line.substr(4, eq - 4));
+        if (full.rfind("Output/", 0) == 0 || full == "Run/Sliding distance" ||
+            full == "Run/Max steps" || full == "Run/Wall time limit" || full == "Run/Pilot fraction")
+          continue;
+        lines.push_back(full + " = " + trim(line.substr(eq + 1)));
+      }
+    }
+    std::sort(lines.begin(), lines.end());
+    std::string out;
+    for (const auto &l : lines)
+      out += l + "\n";
+    return out;
+  }
+
+  /// The first line where two settings texts differ, for the error message.
+  std::string first_difference(const std::string &saved, const std::string &now)
+  {
+    std::istringstream a(saved), b(now);
+    std::string la, lb;
+    while (true)
+    {
+      const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+      if (!ga && !gb)
+        return "";
+      if (!ga || !gb || la != lb)
+        return "the checkpoint has '" + (ga ? la : std::string("(nothing)")) + "', this run '" +
+               (gb ? lb : std::string("(nothing)")) + "'";
+    }
+  }
+
+  constexpr const char *checkpoint_magic = "coupled_slide checkpoint 1";
   std::string timeseries_header()
   {
     return "time_s,sliding_distance_m,normal_force_N,tangential_force_N,cof,"
@@ -107,7 +177,7 @@ int main(int argc, char **argv)
     app::declare_output(prm);
   };
   const std::string script = pictures_script();
-  bool pilot = false;
+  bool pilot = false, restart = false;
   auto run = [&](dealii::ParameterHandler &prm) -> int
   {
     // everything is parsed and checked before anything is written
@@ -117,6 +187,8 @@ int main(int argc, char **argv)
     app::SlideParameters sp = app::parse_slide(prm);
     app::OutputParameters out = app::parse_output(prm);
     const app::SlideParameters full = sp; // the scene the pilot predicts for
+    if (pilot && restart)
+      throw std::invalid_argument("--pilot and --restart do not go together");
     if (pilot)
     {
       // a short pure-DEM run of the scene: how deep does damage go, what will the
@@ -186,13 +258,11 @@ int main(int argc, char **argv)
                 dem_prm.interaction.weld_w0 / 1e6, dem_prm.interaction.w_fract / 1e6);
     std::fflush(stdout);
 
-    std::ostringstream ts, fr;
-    ts << timeseries_header();
-    fr << fragments_header();
+    std::string ts = timeseries_header(), fr = fragments_header();
     auto write_tables = [&]()
     {
-      dem::write_file_atomic(out.directory + "/timeseries.csv", ts.str());
-      dem::write_file_atomic(out.directory + "/fragments.csv", fr.str());
+      dem::write_file_atomic(out.directory + "/timeseries.csv", ts);
+      dem::write_file_atomic(out.directory + "/fragments.csv", fr);
     };
     std::vector<double> snaps = sp.out.snapshots;
     if (snaps.empty())
@@ -217,31 +287,130 @@ int main(int argc, char **argv)
       snap_distances.push_back(run.distance());
       output::write_xdmf(out.directory, written, written_idx);
     };
+    std::size_t out_index = 0;
+    double wall_before = 0.0; // wall time of the runs this one continues, s
+
+    // checkpoints (Output/Checkpoint interval, Run/Wall time limit, --restart):
+    // the settings a restart must share, the app's own state (tables so far,
+    // snapshots written, row counter, wall time), then the model's
+    const std::string settings = restart_settings(prm);
+    const std::string ck_path = out.directory + "/checkpoint.bin";
+    auto app_state = [&](auto &ar)
+    {
+      ar.section("coupled_slide");
+      ar(ts), ar(fr), ar(out_index), ar(snap_distances), ar(written_idx);
+      std::vector<double> times, dists;
+      std::vector<std::size_t> sizes;
+      for (const auto &wd : written)
+        times.push_back(wd.time), dists.push_back(wd.distance), sizes.push_back(wd.x.size());
+      ar(times), ar(dists), ar(sizes);
+      if (times.size() != written.size()) // loading
+      {
+        written.clear();
+        for (std::size_t k = 0; k < times.size(); ++k)
+        {
+          output::SnapshotData light;
+          light.time = times[k], light.distance = dists[k];
+          light.x.resize(sizes[k]);
+          written.push_back(std::move(light));
+        }
+      }
+    };
+    auto save_checkpoint = [&](double wall_now)
+    {
+      dealii::TimerOutput::Scope t(timer, "checkpoints");
+      dem::CheckpointWriter w;
+      w(std::string(checkpoint_magic)), w(settings);
+      app_state(w);
+      w(wall_now);
+      if (cs)
+        cs->save(w);
+      else
+        run.save(w);
+      write_tables(); // the tables up to this row, as the checkpoint has them
+      dem::write_file_atomic(ck_path, w.data());
+    };
+    bool resumed = false;
+    if (restart)
+    {
+      dealii::TimerOutput::Scope t(timer, "checkpoints");
+      std::ifstream f(ck_path, std::ios::binary);
+      if (!f)
+        throw std::invalid_argument("--restart: no checkpoint " + ck_path +
+                                    " (Output/Checkpoint interval or Run/Wall time limit "
+                                    "write one; Output/Directory must be the run's)");
+      const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      dem::CheckpointReader r(data, ck_path);
+      std::string magic, saved;
+      r(magic);
+      if (magic != checkpoint_magic)
+        throw std::invalid_argument("--restart: " + ck_path + " is not a checkpoint of this "
+                                    "program version");
+      r(saved);
+      if (saved != settings)
+        throw std::invalid_argument("--restart: " + ck_path + " was written with other "
+                                    "parameters: " + first_difference(saved, settings) +
+                                    " (only Output/*, Run/Sliding distance, Run/Max steps and "
+                                    "Run/Wall time limit may change)");
+      app_state(r);
+      r(wall_before);
+      if (cs)
+        cs->load(r);
+      else
+        run.load(r);
+      if (!r.at_end())
+        throw std::runtime_error(ck_path + ": data after the end of the checkpoint");
+      if (run.rows.empty() || run.distance() > sp.run.sliding_distance + 0.5 * sp.out.output_interval)
+        throw std::invalid_argument(
+            "--restart: the checkpoint is at a slide of " + std::to_string(run.distance() * 1e6) +
+            " um, beyond Run/Sliding distance = " + std::to_string(sp.run.sliding_distance * 1e6) +
+            " um");
+      // snapshots still to come (a longer slide has other defaults)
+      while (next_snap < snaps.size() &&
+             snaps[next_snap] < run.distance() + 0.25 * sp.out.output_interval)
+        ++next_snap;
+      std::printf("  restarted from %s: slide %.4g um, step %zu, %zu rows, %.1f s of wall time "
+                  "before\n",
+                  ck_path.c_str(), run.distance() * 1e6, run.sys.step_count, run.rows.size(),
+                  wall_before);
+      std::fflush(stdout);
+      resumed = true;
+    }
+    double next_checkpoint = sp.out.checkpoint_interval > 0
+                                 ? (std::floor(run.distance() / sp.out.checkpoint_interval + 1e-9) + 1) *
+                                       sp.out.checkpoint_interval
+                                 : 1e300;
     const auto t0 = std::chrono::steady_clock::now();
     double last_print = -10.0;
-    std::size_t out_index = 0;
     std::string step_failure;
-    std::size_t steps_at_print = 0;
+    std::size_t steps_at_print = run.sys.step_count;
     double wall_at_print = 0.0;
     while (true)
     {
+      // a restart resumes after the row the checkpoint was taken at (observed,
+      // written, checked): straight to the next steps
+      if (!resumed)
       {
-        dealii::TimerOutput::Scope t(timer, "observers");
-        run.observe();
-        ts << timeseries_row(run.rows.back());
-        fragment_rows(fr, out_index, run.distance(), run.last_analysis());
-      }
-      const bool at_end = run.done();
-      while (next_snap < snaps.size() &&
-             (run.distance() >= snaps[next_snap] - 0.25 * sp.out.output_interval || at_end))
-      {
-        snapshot(run.last_analysis());
-        ++next_snap;
+        {
+          dealii::TimerOutput::Scope t(timer, "observers");
+          run.observe();
+          ts += timeseries_row(run.rows.back());
+          std::ostringstream fo;
+          fragment_rows(fo, out_index, run.distance(), run.last_analysis());
+          fr += fo.str();
+        }
+        const bool at_end = run.done();
+        while (next_snap < snaps.size() &&
+               (run.distance() >= snaps[next_snap] - 0.25 * sp.out.output_interval || at_end))
+        {
+          snapshot(run.last_analysis());
+          ++next_snap;
+        }
       }
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const bool last = run.done();
-      if (wall - last_print > 5.0 || last)
+      if (!resumed && (wall - last_print > 5.0 || last))
       {
         const double f = run.fraction();
         const double sps = (static_cast<double>(run.sys.step_count - steps_at_print)) /
@@ -252,12 +421,12 @@ int main(int argc, char **argv)
                     "ETA %7.1f s\n",
                     100.0 * f, run.distance() * 1e6, r.cof_interval, r.cof_mean, r.fragments,
                     r.load_carrying, r.pairs.welding, r.pairs.breaking, r.max_speed, sps,
-                    f > 0 ? wall * (1.0 - f) / f : 0.0);
+                    f > 0 ? (wall_before + wall) * (1.0 - f) / f : 0.0);
         std::fflush(stdout);
         last_print = wall, steps_at_print = run.sys.step_count, wall_at_print = wall;
       }
       // the instability detector (every output): keep what was good, say why
-      const std::string bad = run.instability(step_failure);
+      const std::string bad = resumed ? std::string() : run.instability(step_failure);
       if (!bad.empty())
       {
         write_tables();
@@ -274,6 +443,25 @@ int main(int argc, char **argv)
                                  out.directory +
                                  "/timeseries.csv, summary.json with \"stable\": false) is kept");
       }
+      if (!resumed && !pilot &&
+          (run.distance() >= next_checkpoint - 0.25 * sp.out.output_interval ||
+           (last && sp.out.checkpoint_interval > 0)))
+      {
+        save_checkpoint(wall_before + wall);
+        while (next_checkpoint <= run.distance() + 0.25 * sp.out.output_interval)
+          next_checkpoint += sp.out.checkpoint_interval;
+      }
+      if (!resumed && !last && !pilot && sp.wall_time_limit > 0 && wall >= sp.wall_time_limit)
+      {
+        save_checkpoint(wall_before + wall);
+        std::printf("  stopped at Run/Wall time limit = %g s: slide %.4g um of %.4g, step %zu; "
+                    "checkpoint %s, tables up to this row. Continue with: coupled_slide "
+                    "--restart (the same parameters)\n",
+                    sp.wall_time_limit, run.distance() * 1e6, sp.run.sliding_distance * 1e6,
+                    run.sys.step_count, ck_path.c_str());
+        return 3;
+      }
+      resumed = false;
       if (last)
         break;
       {
@@ -291,8 +479,9 @@ int main(int argc, char **argv)
       }
       ++out_index;
     }
+    // the whole run's wall time (with the runs this one continues)
     const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
       dealii::TimerOutput::Scope t(timer, "files");
       write_tables();
@@ -546,6 +735,8 @@ int main(int argc, char **argv)
   for (int i = 0; i < argc; ++i)
     if (std::string(argv[i]) == "--pilot")
       pilot = true;
+    else if (std::string(argv[i]) == "--restart")
+      restart = true;
     else
       args.push_back(argv[i]);
   return app::run_app(static_cast<int>(args.size()), args.data(), "coupled_slide", declare, run);

@@ -304,4 +304,28 @@ namespace coupling
        << cp_.dem_layer * 1e6 << " um).";
     return os.str();
   }
+
+  void CoupledSlide::save(dem::CheckpointWriter &w) const
+  {
+    run_->save(w);
+    w.section("coupling::CoupledSlide");
+    for (const Body *b : {&lower, &upper})
+    {
+      b->fe->save(w);
+      b->hs->save(w);
+    }
+    w(max_violation), w(time_fe), w(time_dem), w(time_coupling);
+  }
+
+  void CoupledSlide::load(dem::CheckpointReader &r)
+  {
+    run_->load(r);
+    r.section("coupling::CoupledSlide");
+    for (Body *b : {&lower, &upper})
+    {
+      b->fe->load(r);
+      b->hs->load(r);
+    }
+    r(max_violation), r(time_fe), r(time_dem), r(time_coupling);
+  }
 } // namespace coupling

@@ -88,6 +88,12 @@ namespace coupling
 
     const CoupledSlideParameters &parameters() const { return cp_; }
 
+    /// Everything (the DEM run, both FE blocks, both handshakes, the largest
+    /// violation and the time shares so far), for checkpoints: load into a
+    /// CoupledSlide built from the same parameters.
+    void save(dem::CheckpointWriter &w) const;
+    void load(dem::CheckpointReader &r);
+
   private:
     CoupledSlideParameters cp_;
     std::unique_ptr<dem::SlideRun> run_;

@@ -538,4 +538,21 @@ namespace coupling
     s_.step();
     correct_velocities();
   }
+
+  void Handshake::save(dem::CheckpointWriter &w) const
+  {
+    w.section("coupling::Handshake");
+    w(band_.size()), w(pads_.size());
+    w(pad_force_), w(pad_fx_), w(pad_fy_), w(pad_work_), w(pad_step_), w(damping_work_), w(fe_dv_);
+  }
+
+  void Handshake::load(dem::CheckpointReader &r)
+  {
+    r.section("coupling::Handshake");
+    std::size_t nb = 0, np = 0;
+    r(nb), r(np);
+    if (nb != band_.size() || np != pads_.size())
+      throw std::runtime_error("the checkpoint's overlap band has other elements");
+    r(pad_force_), r(pad_fx_), r(pad_fy_), r(pad_work_), r(pad_step_), r(damping_work_), r(fe_dv_);
+  }
 } // namespace coupling

@@ -124,6 +124,11 @@ namespace coupling
     /// The DEM's forces were recomputed outside a step (a set-up that moves the
     /// elements after the handshake was built): re-read the pads' reactions.
     void forces_changed();
+    /// What the handshake carries between steps (the pads' last reactions, the
+    /// damping and pad works), for checkpoints; the rest is built by the
+    /// constructor from the reference positions, which a restart rebuilds alike.
+    void save(dem::CheckpointWriter &w) const;
+    void load(dem::CheckpointReader &r);
 
   private:
     /// g = B v_fe - C v_dem for one component (vfe: per FE local entry; vdem:

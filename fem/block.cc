@@ -1089,4 +1089,52 @@ namespace fem
     MPI_Barrier(comm_);
     return final_rec;
   }
+
+  namespace
+  {
+    /// A vector's local entries (owned and ghost), through a std::vector.
+    template <class Archive>
+    void vector_io(Archive &ar, Vec &v)
+    {
+      std::vector<double> x(v.locally_owned_size() + v.get_partitioner()->n_ghost_indices());
+      if constexpr (!Archive::loading)
+        for (std::size_t i = 0; i < x.size(); ++i)
+          x[i] = v.local_element(static_cast<unsigned int>(i));
+      const std::size_t n = x.size();
+      ar(x);
+      if constexpr (Archive::loading)
+      {
+        if (x.size() != n)
+          throw std::runtime_error("the checkpoint's FE block has another number of dofs (" +
+                                   std::to_string(x.size()) + " local entries, this block " +
+                                   std::to_string(n) + ")");
+        for (std::size_t i = 0; i < n; ++i)
+          v.local_element(static_cast<unsigned int>(i)) = x[i];
+      }
+    }
+  } // namespace
+
+  void Block::save(dem::CheckpointWriter &w) const
+  {
+    w.section("fem::Block");
+    w(dt_);
+    for (const Vec *v : {&u_, &v_, &force_, &fext_, &work_force_, &u_old_, &damp_force_})
+      vector_io(w, const_cast<Vec &>(*v));
+    w(state_), w(stress_), w(strain_), w(time_), w(steps_), w(plastic_), w(damping_), w(external_);
+  }
+
+  void Block::load(dem::CheckpointReader &r)
+  {
+    r.section("fem::Block");
+    double dt = 0;
+    r(dt);
+    if (dt != dt_)
+      throw std::runtime_error("the checkpoint's FE block has another time step");
+    for (Vec *v : {&u_, &v_, &force_, &fext_, &work_force_, &u_old_, &damp_force_})
+      vector_io(r, *v);
+    const std::size_t nq = state_.size();
+    r(state_), r(stress_), r(strain_), r(time_), r(steps_), r(plastic_), r(damping_), r(external_);
+    if (state_.size() != nq)
+      throw std::runtime_error("the checkpoint's FE block has another number of cells");
+  }
 } // namespace fem

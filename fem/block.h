@@ -19,6 +19,7 @@
 // the large ones). Forces and energies are per unit thickness (N/m, J/m).
 #pragma once
 
+#include "dem/checkpoint.h"
 #include "fem/j2.h"
 #include "fem/parameters.h"
 
@@ -130,6 +131,14 @@ namespace fem
     /// temporary names first and renamed, so a crash leaves no half-written
     /// snapshot. Collective. Returns the .pvtu file name (without directory).
     std::string write_output(const std::string &directory, unsigned int index) const;
+
+    /// The block's state for checkpoints (dem/checkpoint.h): displacements,
+    /// velocities, forces, the quadrature points' plastic state, time and the
+    /// energy counters, of this rank. Load into a block built and initialized
+    /// from the same parameters on the same number of ranks; throws
+    /// std::runtime_error if its sizes or time step differ.
+    void save(dem::CheckpointWriter &w) const;
+    void load(dem::CheckpointReader &r);
 
     // ---- access for the coupling (coupling/) ----
     const DoFHandler<2> &dof_handler() const { return dof_; }

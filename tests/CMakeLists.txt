@@ -142,6 +142,11 @@ add_test(NAME coupled_slide_stable_without_fine_damping
     "-DEXPECT_JSON=\"stable\": true"
     -P ${SCENE}/run_app_check.cmake)
 fdc_bad_slide(dt_above_bound "DEM/Time step factor" "--set;DEM/Time step factor=1.26")
+# Restart: a run stopped by Run/Wall time limit and continued with --restart
+# (several times) writes the tables of the run that never stopped, byte for byte,
+# coupled and pure DEM; another parameter or no checkpoint is refused
+add_test(NAME coupled_slide_restart_continues_exactly
+  COMMAND bash ${SCENE}/restart.sh ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_restart)
 
 # Issue 7: the study runner runs a two-variant study, resumes, skips
 add_test(NAME study_runner_runs_and_resumes

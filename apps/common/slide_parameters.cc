@@ -115,6 +115,11 @@ namespace app
       prm.declare_entry("Pilot fraction", "0.1", Patterns::Double(0.001, 1),
                         "coupled_slide --pilot: the share of Sliding distance the pilot runs "
                         "(pure DEM), 0.001..1.");
+      prm.declare_entry("Wall time limit", "0", Patterns::Double(0),
+                        "> 0: at the first output row after this many seconds of wall time "
+                        "the run writes a checkpoint (OUTPUT_DIR/checkpoint.bin) and its "
+                        "tables and stops with exit code 3; coupled_slide --restart FILE.prm "
+                        "continues it exactly (for batch queues; >= 0 s, 0 = no limit).");
       prm.declare_entry("Max steps", "1000000000", Patterns::Integer(1),
                         "Upper limit on time steps: a sliding distance that needs more is refused "
                         "before the run starts (count).");
@@ -127,6 +132,13 @@ namespace app
       prm.declare_entry("Snapshots", "", Patterns::List(Patterns::Double(0)),
                         "Sliding distances in m of the HDF5/XDMF snapshots and contact-zone "
                         "pictures (comma-separated; empty: start and end only).");
+      prm.declare_entry("Checkpoint interval", "0", Patterns::Double(0),
+                        "Sliding distance between checkpoints in m, taken at output rows: "
+                        "OUTPUT_DIR/checkpoint.bin (replaced atomically, with timeseries.csv and "
+                        "fragments.csv up to that row; one at the end of the run too). "
+                        "coupled_slide --restart FILE.prm continues from it bit for bit, also "
+                        "with a longer Run/Sliding distance (>= 0; 0 = none, but at a "
+                        "Run/Wall time limit stop).");
       prm.declare_entry("Fragment threshold", "0.5", Patterns::Double(0, 1),
                         "k_link above which a pair joins two elements into one piece.");
       prm.declare_entry("Stage band", "0.15", Patterns::Double(0.01, 1),
@@ -188,6 +200,7 @@ namespace app
       p.max_steps = static_cast<unsigned long>(prm.get_integer("Max steps"));
       p.run.press_hold = prm.get_double("Press hold time");
       p.pilot_fraction = prm.get_double("Pilot fraction");
+      p.wall_time_limit = prm.get_double("Wall time limit");
     }
     {
       Subsection sub(prm, "Output");
@@ -196,6 +209,7 @@ namespace app
         p.out.snapshots.push_back(dealii::Utilities::string_to_double(t));
       std::sort(p.out.snapshots.begin(), p.out.snapshots.end());
       p.out.fragment_threshold = prm.get_double("Fragment threshold");
+      p.out.checkpoint_interval = prm.get_double("Checkpoint interval");
       p.out.stages.band = prm.get_double("Stage band");
       p.out.stages.min_stage_iii = prm.get_double("Stage III minimum share");
     }

@@ -19,6 +19,8 @@ namespace app
     std::vector<double> snapshots;    ///< sliding distances of snapshots and pictures, m
     double fragment_threshold = 0.5;  ///< k_link above which a pair joins a piece
     dem::StageParameters stages;      ///< stage detection of the COF curve
+    /// sliding distance between checkpoints, m (0: none but at a wall-time stop)
+    double checkpoint_interval = 0.0;
   };
 
   struct SlideParameters
@@ -30,6 +32,8 @@ namespace app
     SlideOutputParameters out;
     unsigned long max_steps = 0;
     double pilot_fraction = 0.1; ///< coupled_slide --pilot: share of the slide it runs
+    /// wall time after which the run stops with a checkpoint, s (0: none)
+    double wall_time_limit = 0.0;
   };
 
   void declare_slide(dealii::ParameterHandler &prm);

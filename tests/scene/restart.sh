@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Restart (coupled_slide --restart, Run/Wall time limit, Output/Checkpoint
+# interval): for the coupled and the pure-DEM model, a run stopped by a 0.5 s
+# wall-time limit (exit 3, a checkpoint) and continued with --restart until it
+# ends writes timeseries.csv and fragments.csv identical, byte for byte, to the
+# run that never stopped; a restart with another physical parameter, or with no
+# checkpoint, is refused naming the cause.   restart.sh APP PRM OUT_DIR
+set -euo pipefail
+app=$1 prm=$2 out=$3
+rm -rf "$out"; mkdir -p "$out"
+small=(--set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Coupling/DEM layer thickness=8e-6"
+       --set "Run/Sliding distance=6e-6" --set "Output/Output interval=0.1e-6"
+       --set "Output/Snapshots=0" --set "Output/Picture=false")
+for model in coupled "pure DEM"; do
+  tag=${model// /_}
+  "$app" "$prm" "${small[@]}" --set "Model/Model=$model" --set "Output/Directory=$out/straight_$tag" > "$out/straight_$tag.log"
+  set +e
+  "$app" "$prm" "${small[@]}" --set "Model/Model=$model" --set "Run/Wall time limit=0.5" \
+    --set "Output/Directory=$out/cut_$tag" > "$out/cut_$tag.log"
+  rc=$?
+  stops=0
+  while [ $rc -eq 3 ] && [ $stops -lt 100 ]; do
+    stops=$((stops + 1))
+    "$app" --restart "$prm" "${small[@]}" --set "Model/Model=$model" --set "Run/Wall time limit=0.5" \
+      --set "Output/Directory=$out/cut_$tag" >> "$out/cut_$tag.log"
+    rc=$?
+  done
+  set -e
+  [ $rc -eq 0 ] || { echo "$model: the continued run failed (exit $rc)"; tail -5 "$out/cut_$tag.log"; exit 1; }
+  [ $stops -ge 1 ] || { echo "$model: the wall-time limit never stopped the run"; exit 1; }
+  grep -q "restarted from" "$out/cut_$tag.log"
+  for f in timeseries.csv fragments.csv; do
+    cmp "$out/straight_$tag/$f" "$out/cut_$tag/$f" || { echo "$model: $f differs after $stops restarts"; exit 1; }
+  done
+  echo "$model: $stops stops and restarts, timeseries.csv ($(wc -l < "$out/cut_$tag/timeseries.csv") lines) and fragments.csv identical to the run that never stopped"
+done
+# refused: another physical parameter; no checkpoint
+set +e
+msg=$("$app" --restart "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "DEM/Time step factor=0.19" \
+  --set "Output/Directory=$out/cut_pure_DEM" 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "DEM/Time step factor = 0.2', this run 'DEM/Time step factor = 0.19" <<<"$msg" ||
+  { echo "a restart with another time step was not refused as expected (exit $rc): $msg"; exit 1; }
+set +e
+msg=$("$app" --restart "$prm" "${small[@]}" --set "Output/Directory=$out/none" 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "no checkpoint" <<<"$msg" || { echo "no checkpoint: not refused (exit $rc): $msg"; exit 1; }
+echo "restart: refused with another time step and without a checkpoint"
