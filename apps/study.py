@@ -286,6 +286,40 @@ def add_errors(study, rows):
                 r[f"{ykey}_rel_error"] = abs(yv / yr - 1)
 
 
+def place_labels(ax, fig, items, fontsize=7):
+    """Annotates (x, y, text) points, each at the first of eight offsets whose
+    box (estimated from the text length) overlaps no label placed before and
+    stays inside the axes."""
+    fig.canvas.draw()
+    to_px = ax.transData.transform
+    box_ax = ax.get_window_extent()
+    scale = fig.dpi / 72.0
+    w_char, h = 0.55 * fontsize * scale, 1.3 * fontsize * scale
+    taken = []
+    offsets = [(6, 5), (6, -13), (-6, 5), (-6, -13), (6, 16), (6, -24), (-6, 16), (-6, -24)]
+    for x, y, text in sorted(items, key=lambda it: it[0]):
+        px, py = to_px((x, y))
+        w = w_char * len(text)
+        choice = None
+        for dx, dy in offsets:
+            x0 = px + dx * scale if dx > 0 else px + dx * scale - w
+            y0 = py + dy * scale
+            b = (x0, y0, x0 + w, y0 + h)
+            inside = b[0] >= box_ax.x0 and b[2] <= box_ax.x1 and b[1] >= box_ax.y0 and b[3] <= box_ax.y1
+            free = all(b[2] < t[0] or b[0] > t[2] or b[3] < t[1] or b[1] > t[3] for t in taken)
+            if inside and free:
+                choice = (dx, dy, b)
+                break
+        if choice is None:
+            dx, dy = offsets[0]
+            x0 = px + dx * scale
+            choice = (dx, dy, (x0, py + dy * scale, x0 + w, py + dy * scale + h))
+        dx, dy, b = choice
+        taken.append(b)
+        ax.annotate(text, (x, y), fontsize=fontsize, xytext=(dx, dy), textcoords="offset points",
+                    ha="left" if dx > 0 else "right")
+
+
 def pareto(study, rows, plt):
     """Chart/Type = pareto: relative error of the first Y key against the reference
     variant over X (wall time), the Pareto front marked, each point labelled."""
@@ -293,7 +327,7 @@ def pareto(study, rows, plt):
     pts = [(number(r.get(study["x"])), number(r.get(ykey)), r) for r in rows
            if number(r.get(study["x"])) is not None and number(r.get(ykey)) is not None
            and r["variant"] != study["reference"]]
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    fig, ax = plt.subplots(figsize=(9, 5.5))
     front, best = [], float("inf")
     for xv, yv, r in sorted(pts, key=lambda p: (p[0], p[1])):
         if r["variant"] in study["noise"]:
@@ -303,19 +337,26 @@ def pareto(study, rows, plt):
             best = yv
     ref = next((r for r in rows if r["variant"] == study["reference"]), None)
     def label(r):
-        return f"{r['variant']}: " + ", ".join(str(r.get(e)) for e, _ in study["sweeps"])
+        # only what differs from the reference (the sweeps' last name parts)
+        if ref is None:
+            return f"{r['variant']}: " + ", ".join(str(r.get(e)) for e, _ in study["sweeps"])
+        diff = [(e.split("/")[-1], r.get(e)) for e, _ in study["sweeps"] if r.get(e) != ref.get(e)]
+        model = [v for n, v in diff if n == "Model"]
+        rest = ", ".join(f"{n} {v}" for n, v in diff if n != "Model")
+        return r["variant"] + "".join(" " + m for m in model) + (": " + rest if rest else "")
 
-    for k, (xv, yv, r) in enumerate(sorted(pts, key=lambda p: p[0])):
+    for xv, yv, r in pts:
         noisy = r["variant"] in study["noise"]
         ax.plot([xv], [max(yv, 1e-4)], "s" if noisy else "o", color="0.5" if noisy else "tab:blue")
-        ax.annotate(label(r), (xv, max(yv, 1e-4)), fontsize=7,
-                    xytext=(6, 6 if k % 2 == 0 else -12), textcoords="offset points")
+
     bad = [label(r) for r in rows if r["status"] != "stable"]
     if bad:
         ax.text(0.99, 0.02, "not stable (no point):\n" + "\n".join(bad), transform=ax.transAxes,
                 fontsize=7, ha="right", va="bottom", color="tab:red")
-    ax.text(0.01, 0.02, "variant: " + ", ".join(e.split("/")[-1] for e, _ in study["sweeps"]),
-            transform=ax.transAxes, fontsize=7, va="bottom")
+    if ref is not None:
+        fig.text(0.01, 0.01, f"labels: what differs from the reference {study['reference']} ("
+                 + ", ".join(f"{e.split('/')[-1]} {ref.get(e)}" for e, _ in study["sweeps"]) + ")",
+                 fontsize=6.5, va="bottom", wrap=True)
     if front:
         ax.plot([p[0] for p in front], [max(p[1], 1e-4) for p in front], "--", color="tab:orange",
                 label="Pareto front")
@@ -332,8 +373,11 @@ def pareto(study, rows, plt):
     ax.set_ylabel(f"|{study['y'][0]} / reference - 1|")
     ax.set_yscale("log")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
+    ax.set_xlim(min(p[0] for p in pts) * 0.8 if pts else None, None)
+    place_labels(ax, fig, [(xv, max(yv, 1e-4), label(r)) for xv, yv, r in pts])
+    ax.legend(fontsize=7.5, loc="best", framealpha=0.85)
     fig.suptitle(f"{study['app']} study: error against cost", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     return fig
 
 
