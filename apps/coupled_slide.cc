@@ -103,6 +103,19 @@ namespace
   }
 
   constexpr const char *checkpoint_magic = "coupled_slide checkpoint 1";
+
+  /// A duration for the progress line: "42.0 s", "12.5 min", "27.3 h".
+  std::string duration_text(double s)
+  {
+    char buf[32];
+    if (s < 120)
+      std::snprintf(buf, sizeof buf, "%.1f s", s);
+    else if (s < 7200)
+      std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+    else
+      std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+    return buf;
+  }
   std::string timeseries_header()
   {
     return "time_s,sliding_distance_m,normal_force_N,tangential_force_N,cof,"
@@ -329,6 +342,9 @@ int main(int argc, char **argv)
         run.save(w);
       write_tables(); // the tables up to this row, as the checkpoint has them
       dem::write_file_atomic(ck_path, w.data());
+      std::printf("  checkpoint at slide %.4g um, step %zu: %s (%.1f MB)\n", run.distance() * 1e6,
+                  run.sys.step_count, ck_path.c_str(), static_cast<double>(w.data().size()) / 1e6);
+      std::fflush(stdout);
     };
     bool resumed = false;
     if (restart)
@@ -418,10 +434,10 @@ int main(int argc, char **argv)
         const auto &r = run.rows.back();
         std::printf("  %5.1f %%  slide %8.3f um  COF %6.3f (window %6.3f)  fragments %3zu "
                     "(load-carrying %zu)  welding %zu breaking %zu  v_max %.3g m/s  %7.0f steps/s  "
-                    "ETA %7.1f s\n",
+                    "ETA %s\n",
                     100.0 * f, run.distance() * 1e6, r.cof_interval, r.cof_mean, r.fragments,
                     r.load_carrying, r.pairs.welding, r.pairs.breaking, r.max_speed, sps,
-                    f > 0 ? (wall_before + wall) * (1.0 - f) / f : 0.0);
+                    duration_text(f > 0 ? (wall_before + wall) * (1.0 - f) / f : 0.0).c_str());
         std::fflush(stdout);
         last_print = wall, steps_at_print = run.sys.step_count, wall_at_print = wall;
       }
