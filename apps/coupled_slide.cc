@@ -526,6 +526,7 @@ int main(int argc, char **argv)
     for (const auto &f : fin.fragments)
       max_el = std::max(max_el, f.elements), sum_el += static_cast<double>(f.elements),
       sum_d += f.d_eq;
+    const dem::FragmentSizes sizes = dem::fragment_sizes(fin.fragments);
     const auto &lr = rows.back();
     const double balance_err =
         lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
@@ -571,7 +572,14 @@ int main(int argc, char **argv)
         .num("max_fragment_elements", static_cast<double>(max_el))
         .num("mean_fragment_diameter_m",
              fin.fragments.empty() ? 0 : sum_d / static_cast<double>(fin.fragments.size()))
-        .num("lower_material_in_upper_body", static_cast<double>(fin.lower_in_upper))
+        .num("fragment_elements_p50", sizes.elements_p50)
+        .num("fragment_elements_p90", sizes.elements_p90)
+        .num("fragment_diameter_p50_m", sizes.d_eq_p50)
+        .num("fragment_diameter_p90_m", sizes.d_eq_p90);
+    for (int b = 0; b < 6; ++b)
+      j.num(std::string("fragments_with_") + dem::FragmentSizes::bin_names[b] + "_elements",
+            static_cast<double>(sizes.bins[b]));
+    j.num("lower_material_in_upper_body", static_cast<double>(fin.lower_in_upper))
         .num("upper_material_in_lower_body", static_cast<double>(fin.upper_in_lower))
         .flag("bodies_seized", fin.lower == fin.upper)
         .num("welds_completed", static_cast<double>(run.sys.bonds.welds_completed))

@@ -1,5 +1,7 @@
 #include "fragments.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace dem
@@ -190,5 +192,29 @@ namespace dem
         f.cls = FragmentClass::free;
     }
     return b;
+  }
+
+  FragmentSizes fragment_sizes(const std::vector<FragmentInfo> &fragments)
+  {
+    FragmentSizes out;
+    const std::size_t n = fragments.size();
+    if (n == 0)
+      return out;
+    std::vector<double> el, d;
+    for (const auto &f : fragments)
+    {
+      el.push_back(static_cast<double>(f.elements)), d.push_back(f.d_eq);
+      const std::size_t m = f.elements;
+      const int b = m <= 1 ? 0 : m == 2 ? 1 : m <= 4 ? 2 : m <= 8 ? 3 : m <= 16 ? 4 : 5;
+      ++out.bins[b];
+    }
+    std::sort(el.begin(), el.end());
+    std::sort(d.begin(), d.end());
+    // nearest rank: the ceil(q n)-th smallest value
+    auto rank = [n](double q)
+    { return static_cast<std::size_t>(std::max(1.0, std::ceil(q * static_cast<double>(n)))) - 1; };
+    out.elements_p50 = el[rank(0.5)], out.elements_p90 = el[rank(0.9)];
+    out.d_eq_p50 = d[rank(0.5)], out.d_eq_p90 = d[rank(0.9)];
+    return out;
   }
 } // namespace dem

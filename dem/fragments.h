@@ -67,4 +67,17 @@ namespace dem
   ///  - free otherwise.
   BodyAnalysis analyze_fragments(const System &s, std::size_t base_member,
                                  std::size_t platen_member, double threshold, double speed);
+
+  /// The size distribution of a set of fragments (issue 7's accuracy measures:
+  /// studies compare these scalars): the median and 90th percentile of the
+  /// element count and of the equivalent diameter (nearest rank: the smallest
+  /// value with at least that share of the fragments at or below it; 0 for no
+  /// fragments), and the counts in element-count bins 1, 2, 3-4, 5-8, 9-16, 17+.
+  struct FragmentSizes
+  {
+    double elements_p50 = 0, elements_p90 = 0, d_eq_p50 = 0, d_eq_p90 = 0;
+    std::size_t bins[6] = {0, 0, 0, 0, 0, 0};
+    static constexpr const char *bin_names[6] = {"1", "2", "3_4", "5_8", "9_16", "17_up"};
+  };
+  FragmentSizes fragment_sizes(const std::vector<FragmentInfo> &fragments);
 } // namespace dem

@@ -105,7 +105,7 @@ add_test(NAME coupled_slide_coupled_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled
     "-DARGS=${COUPLED_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
     "-DEXPECT_FILES=timeseries.csv;fragments.csv;summary.json;snapshots.xdmf;cof.png"
-    "-DEXPECT_JSON=\"model\": \"coupled\";\"fe_cells\": [1-9];\"constraint_residual\": [0-9.]+e-1[0-9];\"time_share_fem\": 0[.][0-9];\"mean_cof_first_third\""
+    "-DEXPECT_JSON=\"model\": \"coupled\";\"fragment_diameter_p90_m\";\"fragments_with_17_up_elements\";\"fe_cells\": [1-9];\"constraint_residual\": [0-9.]+e-1[0-9];\"time_share_fem\": 0[.][0-9];\"mean_cof_first_third\""
     -P ${SCENE}/run_app_check.cmake)
 add_test(NAME coupled_slide_coupled_deterministic
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} "-DARGS=${COUPLED_SMALL};--set;Output/Picture=false"

@@ -334,3 +334,31 @@ namespace
     expect(sp, r0, "Run/Sliding distance");
   }
 } // namespace
+
+// The fragment size distribution of summary.json (issue 7): nearest-rank
+// percentiles and element-count bins of a constructed set, checked by hand.
+TEST(Fragments, SizeDistributionPercentilesAndBins)
+{
+  std::vector<dem::FragmentInfo> f;
+  const std::size_t el[10] = {1, 1, 1, 2, 3, 5, 9, 20, 1, 4};
+  for (std::size_t k = 0; k < 10; ++k)
+  {
+    dem::FragmentInfo fi;
+    fi.elements = el[k];
+    fi.d_eq = 1e-6 * static_cast<double>(10 - k); // 10, 9, ..., 1 um
+    f.push_back(fi);
+  }
+  const dem::FragmentSizes s = dem::fragment_sizes(f);
+  // sorted counts 1 1 1 1 2 3 4 5 9 20: the 5th (ceil 0.5 x 10) is 2, the 9th is 9
+  EXPECT_EQ(s.elements_p50, 2.0);
+  EXPECT_EQ(s.elements_p90, 9.0);
+  // diameters 1..10 um: the 5th is 5 um, the 9th 9 um
+  EXPECT_DOUBLE_EQ(s.d_eq_p50, 5e-6);
+  EXPECT_DOUBLE_EQ(s.d_eq_p90, 9e-6);
+  const std::size_t bins[6] = {4, 1, 2, 1, 1, 1}; // 1 | 2 | 3-4 | 5-8 | 9-16 | 17+
+  for (int b = 0; b < 6; ++b)
+    EXPECT_EQ(s.bins[b], bins[b]) << dem::FragmentSizes::bin_names[b];
+  const dem::FragmentSizes none = dem::fragment_sizes({});
+  EXPECT_EQ(none.elements_p50, 0.0);
+  EXPECT_EQ(none.bins[0], 0u);
+}
