@@ -32,11 +32,12 @@ namespace
   };
 
   double reflected_fraction(Wave wave, bool dem_to_fem, double s, double &lambda_over_h,
-                            double fine_damping = 0.0, double *lost = nullptr)
+                            double fine_damping = 0.0, double *lost = nullptr,
+                            std::size_t band_rows = 4)
   {
     test::Column c;
     c.mat.plasticity = false;
-    c.nx = 8, c.fe_rows = 60, c.band_rows = 4, c.dem_rows = 110;
+    c.nx = 8, c.fe_rows = 60, c.band_rows = band_rows, c.dem_rows = 110;
     const double row = c.row(), fe_h = c.fe_rows * 2 * row;
     const double y_b = fe_h, y_a = fe_h - c.band_rows * 2 * row;
     const double y_c = dem_to_fem ? y_b + 5 * s : y_a - 5 * s;
@@ -224,6 +225,29 @@ TEST(HandshakeWaves, HighFrequencyBurstKnownGap)
   if (std::getenv("FDC_KNOWN_GAPS"))
   {
     EXPECT_LT(s9.reflected_reference, 2e-2);
+  }
+}
+
+// The burst gate where it is met (docs/coupling.md): with bands of 8 FE cells
+// and the default damping (1e9 1/s), a DEM burst at 1.5 h and normal incidence
+// returns < 2 % (measured S 1.87e-2, P 9.0e-3: the S margin is 7 %), and a long
+// pulse still loses < 1e-3 crossing the wider band (measured <= 9.4e-4). Not met
+// at 1 h (S 0.20) or at 26 deg (S 0.45): HighFrequencyBurstKnownGap.
+TEST(HandshakeWaves, EightCellBandsMeetTheBurstGateAtNormalIncidence)
+{
+  for (Wave w : {Wave::P, Wave::S})
+  {
+    coupling::WaveCase wc;
+    wc.wave = w == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
+    wc.dem_to_fem = true, wc.lambda_over_h = 1.5, wc.fine_damping = 1e9, wc.band_cells = 8;
+    const coupling::WaveResult r = coupling::run_wave_case(wc);
+    double l, lost_d = 0, lost_u = 0;
+    reflected_fraction(w, true, 2.5e-6, l, 1e9, &lost_d, 8);
+    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 8);
+    std::printf("8-cell band, %s: burst at 1.5 h returns %.3g; a long pulse loses %.3g\n",
+                w == Wave::P ? "P" : "S", r.reflected_reference, lost_d - lost_u);
+    EXPECT_LT(r.reflected_reference, 2e-2);
+    EXPECT_LT(std::abs(lost_d - lost_u), 1e-3);
   }
 }
 
