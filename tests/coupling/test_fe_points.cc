@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -60,21 +61,32 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /// A block with the velocity field v = (a + d y, c - 0.5 d y) (periodic in x).
+  std::unique_ptr<fem::Block> linear_field_block(const fem::MeshParameters &mp, double a, double c,
+                                                 double d)
+  {
+    auto b = std::make_unique<fem::Block>(MPI_COMM_WORLD, test::bronze(), fem::FEMParameters(), mp);
+    b->set_initial({},
+                   [&](const dealii::Point<2> &p)
+                   {
+                     dealii::Tensor<1, 2> v;
+                     v[0] = a + d * p[1];
+                     v[1] = c - 0.5 * d * p[1];
+                     return v;
+                   });
+    b->initialize();
+    return b;
+  }
+} // namespace
+
 TEST(FEPoints, InterpolatesLinearFieldsAndIsTheTranspose)
 {
   const fem::MeshParameters mp = mesh();
-  fem::FEMParameters fp;
-  fem::Block b(MPI_COMM_WORLD, test::bronze(), fp, mp);
   const double a = 0.7, c = -0.4, d = 2.5e5; // v = (a + d y, c - 0.5 d y): periodic in x
-  b.set_initial({},
-                [&](const dealii::Point<2> &p)
-                {
-                  dealii::Tensor<1, 2> v;
-                  v[0] = a + d * p[1];
-                  v[1] = c - 0.5 * d * p[1];
-                  return v;
-                });
-  b.initialize();
+  const auto block = linear_field_block(mp, a, c, d);
+  fem::Block &b = *block;
   coupling::FEPoints fp_eval(b);
   const auto pts = points(mp, b);
   fp_eval.reinit(pts);
@@ -128,18 +140,9 @@ TEST(FEPoints, InterpolatesLinearFieldsAndIsTheTranspose)
 TEST(FEPoints, ShapeDataReproducesLinearFieldsFromAnyRank)
 {
   const fem::MeshParameters mp = mesh();
-  fem::FEMParameters fp;
-  fem::Block b(MPI_COMM_WORLD, test::bronze(), fp, mp);
   const double a = 0.7, c = -0.4, d = 2.5e5; // v = (a + d y, c - 0.5 d y): periodic in x
-  b.set_initial({},
-                [&](const dealii::Point<2> &p)
-                {
-                  dealii::Tensor<1, 2> v;
-                  v[0] = a + d * p[1];
-                  v[1] = c - 0.5 * d * p[1];
-                  return v;
-                });
-  b.initialize();
+  const auto block = linear_field_block(mp, a, c, d);
+  fem::Block &b = *block;
   // every rank's owned nodal values, by global index (a small mesh: gather all)
   const auto &part = *b.velocity().get_partitioner();
   std::vector<std::pair<dealii::types::global_dof_index, double>> mine;
