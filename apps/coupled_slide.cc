@@ -381,7 +381,9 @@ int main(int argc, char **argv)
             "--restart: the checkpoint is at a slide of " + std::to_string(run.distance() * 1e6) +
             " um, beyond Run/Sliding distance = " + std::to_string(sp.run.sliding_distance * 1e6) +
             " um");
-      // snapshots still to come (a longer slide has other defaults)
+      // snapshots still to come (a longer slide has other defaults; if Output/Output
+      // interval changed, one within a quarter interval of the checkpoint may be
+      // skipped or repeated)
       while (next_snap < snaps.size() &&
              snaps[next_snap] < run.distance() + 0.25 * sp.out.output_interval)
         ++next_snap;
@@ -392,10 +394,12 @@ int main(int argc, char **argv)
       std::fflush(stdout);
       resumed = true;
     }
-    double next_checkpoint = sp.out.checkpoint_interval > 0
-                                 ? (std::floor(run.distance() / sp.out.checkpoint_interval + 1e-9) + 1) *
-                                       sp.out.checkpoint_interval
-                                 : 1e300;
+    // the first checkpoint distance not yet taken, by the loop's own rule (a
+    // checkpoint is taken up to a quarter output interval early)
+    double next_checkpoint = sp.out.checkpoint_interval > 0 ? sp.out.checkpoint_interval : 1e300;
+    if (resumed)
+      while (next_checkpoint <= run.distance() + 0.25 * sp.out.output_interval)
+        next_checkpoint += sp.out.checkpoint_interval;
     const auto t0 = std::chrono::steady_clock::now();
     double last_print = -10.0;
     std::string step_failure;

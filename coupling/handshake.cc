@@ -45,7 +45,9 @@ namespace coupling
         {
           if (skip_zero && std::abs(ps.phi[i]) < 1e-12)
             continue;
-          if (!part.in_local_range(ps.dof_x[i]) && !part.is_ghost_entry(ps.dof_x[i]))
+          auto here = [&](dealii::types::global_dof_index g)
+          { return part.in_local_range(g) || part.is_ghost_entry(g); };
+          if (!here(ps.dof_x[i]) || !here(ps.dof_y[i]))
             throw std::logic_error("coupling::Handshake: an overlap FE node is not on this "
                                    "rank (the multipliers are not distributed yet)");
           l.ex[l.n] = fe.master_of(part.global_to_local(ps.dof_x[i]));

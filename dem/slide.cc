@@ -312,5 +312,8 @@ namespace dem
   {
     sys.load(r);
     checkpoint(r);
+    // the analysis of the checkpoint's row (what observe() left): a restart from the
+    // end of a run goes straight to the summary, which reads it
+    last_ = analysis();
   }
 } // namespace dem

@@ -34,6 +34,19 @@ for model in coupled "pure DEM"; do
   done
   echo "$model: $stops stops and restarts, timeseries.csv ($(wc -l < "$out/cut_$tag/timeseries.csv") lines) and fragments.csv identical to the run that never stopped"
 done
+# a restart from the checkpoint at the end of a finished run (Output/Checkpoint
+# interval > 0) writes the same summary.json (but the wall-time keys)
+"$app" "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Run/Sliding distance=3e-6" \
+  --set "Output/Checkpoint interval=1e-6" --set "Output/Directory=$out/ended" > "$out/ended.log"
+cp "$out/ended/summary.json" "$out/ended_summary.json"
+"$app" --restart "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Run/Sliding distance=3e-6" \
+  --set "Output/Checkpoint interval=1e-6" --set "Output/Directory=$out/ended" >> "$out/ended.log"
+strip() { grep -vE '"(wall_s|element_steps_per_s|time_share_[a-z]*)"' "$1"; }
+diff <(strip "$out/ended_summary.json") <(strip "$out/ended/summary.json") ||
+  { echo "the summary after a restart from the end differs"; exit 1; }
+[ "$(grep -c 'checkpoint at' "$out/ended.log")" -eq 3 ] ||
+  { echo "expected 3 checkpoints (1, 2, 3 um) and none after the restart:"; grep 'checkpoint at' "$out/ended.log"; exit 1; }
+echo "restart from the end of a run: the same summary.json, no extra checkpoint"
 # refused: another physical parameter; no checkpoint
 set +e
 msg=$("$app" --restart "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "DEM/Time step factor=0.19" \
