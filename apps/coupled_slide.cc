@@ -14,7 +14,8 @@
 //   the run that wrote it, but Output/*, Run/Sliding distance (a longer one
 //   continues the run further), Run/Max steps and Run/Wall time limit.
 //   Exit codes: 0 done, 1 error, 2 usage error, 3 stopped at Run/Wall time limit
-//   with a checkpoint (run again with --restart).
+//   or by SIGTERM / SIGINT (at the next output row; a second signal stops at
+//   once) with a checkpoint (run again with --restart).
 #include "apps/common/cli.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/slide_parameters.h"
@@ -31,6 +32,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +41,8 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace
 {
@@ -103,6 +107,23 @@ namespace
   }
 
   constexpr const char *checkpoint_magic = "coupled_slide checkpoint 1";
+
+  /// SIGTERM (a batch queue's warning) or SIGINT: stop at the next output row with
+  /// a checkpoint, as at Run/Wall time limit; a second one stops at once.
+  volatile std::sig_atomic_t stop_signal = 0;
+  extern "C" void on_stop_signal(int s)
+  {
+    if (stop_signal)
+    {
+      std::signal(s, SIG_DFL);
+      std::raise(s);
+      return;
+    }
+    stop_signal = s;
+    const char msg[] = "\n  signal received: stopping at the next output row with a checkpoint "
+                       "(again to stop at once)\n";
+    [[maybe_unused]] const auto w = write(2, msg, sizeof msg - 1);
+  }
 
   /// A duration for the progress line: "42.0 s", "12.5 min", "27.3 h".
   std::string duration_text(double s)
@@ -212,6 +233,11 @@ int main(int argc, char **argv)
       sp.run.output_interval = sp.out.output_interval;
       sp.out.snapshots = {0.0, sp.run.sliding_distance};
       out.directory += "/pilot";
+    }
+    if (!pilot) // from here a signal stops the run at its next output row (the loop)
+    {
+      std::signal(SIGTERM, on_stop_signal);
+      std::signal(SIGINT, on_stop_signal);
     }
     const bool coupled = sp.model == "coupled";
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
@@ -471,13 +497,18 @@ int main(int argc, char **argv)
         while (next_checkpoint <= run.distance() + 0.25 * sp.out.output_interval)
           next_checkpoint += sp.out.checkpoint_interval;
       }
-      if (!resumed && !last && !pilot && sp.wall_time_limit > 0 && wall >= sp.wall_time_limit)
+      const bool over_time = sp.wall_time_limit > 0 && wall >= sp.wall_time_limit;
+      if (!resumed && !last && !pilot && (over_time || stop_signal))
       {
         save_checkpoint(wall_before + wall);
-        std::printf("  stopped at Run/Wall time limit = %g s: slide %.4g um of %.4g, step %zu; "
-                    "checkpoint %s, tables up to this row. Continue with: coupled_slide "
-                    "--restart (the same parameters)\n",
-                    sp.wall_time_limit, run.distance() * 1e6, sp.run.sliding_distance * 1e6,
+        char why[64];
+        if (over_time)
+          std::snprintf(why, sizeof why, "Run/Wall time limit = %g s", sp.wall_time_limit);
+        else
+          std::snprintf(why, sizeof why, "%s", stop_signal == SIGTERM ? "SIGTERM" : "SIGINT");
+        std::printf("  stopped at %s: slide %.4g um of %.4g, step %zu; checkpoint %s, tables up "
+                    "to this row. Continue with: coupled_slide --restart (the same parameters)\n",
+                    why, run.distance() * 1e6, sp.run.sliding_distance * 1e6,
                     run.sys.step_count, ck_path.c_str());
         return 3;
       }

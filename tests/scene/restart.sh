@@ -34,6 +34,22 @@ for model in coupled "pure DEM"; do
   done
   echo "$model: $stops stops and restarts, timeseries.csv ($(wc -l < "$out/cut_$tag/timeseries.csv") lines) and fragments.csv identical to the run that never stopped"
 done
+# SIGTERM (a batch queue's warning): the run stops at the next output row with a
+# checkpoint and exit 3; continued, it ends as the run that never stopped
+set +e
+"$app" "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Output/Directory=$out/term" > "$out/term.log" 2>&1 &
+pid=$!
+sleep 2.5
+kill -TERM $pid
+wait $pid
+rc=$?
+set -e
+[ $rc -eq 3 ] && grep -q "stopped at SIGTERM" "$out/term.log" ||
+  { echo "SIGTERM: expected exit 3 and a checkpoint (exit $rc)"; tail -3 "$out/term.log"; exit 1; }
+"$app" --restart "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Output/Directory=$out/term" >> "$out/term.log"
+cmp "$out/straight_pure_DEM/timeseries.csv" "$out/term/timeseries.csv" ||
+  { echo "SIGTERM: timeseries.csv differs after the restart"; exit 1; }
+echo "SIGTERM: stopped with a checkpoint, continued to the same tables"
 # a restart from the checkpoint at the end of a finished run (Output/Checkpoint
 # interval > 0) writes the same summary.json (but the wall-time keys)
 "$app" "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Run/Sliding distance=3e-6" \
