@@ -41,6 +41,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include <unistd.h>
 
@@ -343,7 +344,7 @@ int main(int argc, char **argv)
       for (const auto &wd : written)
         times.push_back(wd.time), dists.push_back(wd.distance), sizes.push_back(wd.x.size());
       ar(times), ar(dists), ar(sizes);
-      if (times.size() != written.size()) // loading
+      if constexpr (std::decay_t<decltype(ar)>::loading)
       {
         written.clear();
         for (std::size_t k = 0; k < times.size(); ++k)
@@ -420,12 +421,16 @@ int main(int argc, char **argv)
       std::fflush(stdout);
       resumed = true;
     }
-    // the first checkpoint distance not yet taken, by the loop's own rule (a
-    // checkpoint is taken up to a quarter output interval early)
+    // the first checkpoint distance not yet taken (a checkpoint is taken up to a
+    // quarter output interval early)
     double next_checkpoint = sp.out.checkpoint_interval > 0 ? sp.out.checkpoint_interval : 1e300;
-    if (resumed)
+    auto pass_checkpoints = [&]()
+    {
       while (next_checkpoint <= run.distance() + 0.25 * sp.out.output_interval)
         next_checkpoint += sp.out.checkpoint_interval;
+    };
+    if (resumed)
+      pass_checkpoints();
     const auto t0 = std::chrono::steady_clock::now();
     double last_print = -10.0;
     std::string step_failure;
@@ -489,18 +494,17 @@ int main(int argc, char **argv)
                                  out.directory +
                                  "/timeseries.csv, summary.json with \"stable\": false) is kept");
       }
+      const bool over_time = sp.wall_time_limit > 0 && wall >= sp.wall_time_limit;
+      const bool stop = !resumed && !last && !pilot && (over_time || stop_signal);
       if (!resumed && !pilot &&
           (run.distance() >= next_checkpoint - 0.25 * sp.out.output_interval ||
-           (last && sp.out.checkpoint_interval > 0)))
+           (last && sp.out.checkpoint_interval > 0) || stop))
       {
-        save_checkpoint(wall_before + wall);
-        while (next_checkpoint <= run.distance() + 0.25 * sp.out.output_interval)
-          next_checkpoint += sp.out.checkpoint_interval;
+        save_checkpoint(wall_before + wall); // once a row, also when it stops there
+        pass_checkpoints();
       }
-      const bool over_time = sp.wall_time_limit > 0 && wall >= sp.wall_time_limit;
-      if (!resumed && !last && !pilot && (over_time || stop_signal))
+      if (stop)
       {
-        save_checkpoint(wall_before + wall);
         char why[64];
         if (over_time)
           std::snprintf(why, sizeof why, "Run/Wall time limit = %g s", sp.wall_time_limit);
