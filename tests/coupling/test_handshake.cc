@@ -62,7 +62,10 @@ namespace
                             });
     for (std::size_t k = 0; k < c.dem.e.size(); ++k)
     {
-      if (c.dem.e.y[k] > y_hi || c.dem.e.weight[k] == 0.0)
+      // by the reference position (u_y = eps y): the current one put the row at
+      // y_hi in one of the two states only, and lin_max then paired other elements
+      // and read past the shorter state's arrays (a failure 15 times in 40)
+      if (c.dem.e.y[k] / (1.0 + eps) > y_hi || c.dem.e.weight[k] == 0.0)
         continue;
       for (int comp = 0; comp < 2; ++comp)
       {
@@ -82,6 +85,9 @@ namespace
     // differ by ~1e-5 relative; the difference removes the even orders, leaving
     // O(eps^2) = 4e-10 relative and a rounding of ~1e-16 / 2e-5 = 5e-12)
     const Residual p = patch_state(ps, 1.0), n = patch_state(ps, -1.0);
+    // the two states must select the same entries, in the same order
+    ASSERT_EQ(p.fe_raw.size(), n.fe_raw.size());
+    ASSERT_EQ(p.dem_raw.size(), n.dem_raw.size());
     auto lin_max = [](const std::vector<double> &a, const std::vector<double> &b,
                       const std::vector<char> *mask, bool want)
     {
