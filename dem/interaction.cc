@@ -65,7 +65,8 @@ namespace dem
     const double qa = p.q_ij[k], qb = p.q_ji[k];
     const double pbar =
         in_lattice(stage) ? (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb) : 0.0;
-    const double va = e.volume0[p.i[k]] * pw_a_[k], vb = e.volume0[p.j[k]] * pw_b_[k];
+    const double jk = pair_j(k);
+    const double va = e.volume0[p.i[k]] * pw_a_[k] * jk, vb = e.volume0[p.j[k]] * pw_b_[k] * jk;
     const double da = sa - pbar, db = sb - pbar;
     if (stage == stage_of(PairStage::linked) || stage == stage_of(PairStage::unlinked))
       return (va * (da * da + ta * ta) + vb * (db * db + tb * tb)) / (4.0 * mc_.G);
@@ -256,7 +257,8 @@ namespace dem
         // increments (trapezoid, as the integrator does it) minus the change of its
         // energy; booking the drop from the elastic trial to the cap instead counts the
         // trial increment's own energy as slip (+2 % of mu sigma at 1 m/s sliding)
-        const double va = e.volume0[a] * pw_a_[k], vb = e.volume0[b] * pw_b_[k];
+        const double jk = pair_j(k);
+        const double va = e.volume0[a] * pw_a_[k] * jk, vb = e.volume0[b] * pw_b_[k] * jk;
         const double kk = welding ? p.k_link[k] : 1.0;
         const double kn = welding && sa + sb > 0.0 ? kk : 1.0;
         const double work =
@@ -313,21 +315,21 @@ namespace dem
       // 1e14 Pa in tension while its pairs were 10-13 % overlapped
       dwa = correct_side(a, nx, ny, sa, ta, false);
       dwb = correct_side(b, nx, ny, sb, tb, false);
-      // backward-Euler dissipation, as for linked pairs (System::correction_force_pass)
-      const bool be = prm.plane_state == PlaneState::plane_strain;
+      // backward-Euler dissipation, as for linked pairs (System::correction_force_pass;
+      // plane stress too since 2026-12-13)
       // the mismatch the next split removes, weighted as the pair stores energy: a
       // partial pair keeps k of its bonded shear (and of its tension); with full
       // weights the uncapped bonded shear of welding pairs booked up to 10 times the
       // work of an output interval of a sliding run as dissipation
-      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+      const double aa = e.volume0[a] * pw_a_[k] * pair_j(k),
+                   ab = e.volume0[b] * pw_b_[k] * pair_j(k);
       const double ds = sa - sb, dt = ta - tb;
       const bool partial = stage != stage_of(PairStage::unlinked);
       const double kk = partial ? p.k_link[k] : 1.0;
       const double kn = partial && sa + sb > 0.0 ? kk : 1.0;
       energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) -
-                        (be ? pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
-                                          pb0 - pb1, 0.0)
-                            : 0.0) +
+                        pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
+                                    pb0 - pb1, 0.0) +
                         aa * ab / (aa + ab) * (kn * ds * ds + kk * dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;
@@ -445,7 +447,7 @@ namespace dem
     double u = 0.0;
     for (std::size_t el : elements)
     {
-      u += e.volume0[el] * volumetric_energy_density(el, e.p_side[el], e.szz[el]);
+      u += e.volume0[el] * element_j(el) * volumetric_energy_density(el, e.p_side[el], e.szz[el]);
       for (std::size_t q = elem_pair_start_[el]; q < elem_pair_start_[el + 1]; ++q)
       {
         const std::size_t k = elem_pairs_[q];

@@ -539,8 +539,8 @@ namespace dem
       {
         const double e0 = volumetric_energy_density(k, e.p_side[k], e.szz[k]);
         e.volume_measure[k] = static_cast<std::uint8_t>(measure);
-        energy.remeasure +=
-            e.volume0[k] * (e0 - volumetric_energy_density(k, e.p_side[k], e.szz[k]));
+        energy.remeasure += e.volume0[k] * element_j(k) *
+                            (e0 - volumetric_energy_density(k, e.p_side[k], e.szz[k]));
       }
       dsm_[k] = no_d ? 0.0 : dsm;
       const double p_old = e.p_side[k];
@@ -553,7 +553,7 @@ namespace dem
         const double pm = 0.5 * (p_old + e.p_side[k]);
         const double cv = (3.0 - D * (2.0 + mc_.c_zz)) / (4.0 * mc_.G * D);
         energy.closure +=
-            e.volume0[k] * (pm * A / two_g - cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
+            e.volume0[k] * element_j(k) * (pm * A / two_g - cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
       }
       e.szz[k] += dszz;
     }
@@ -777,8 +777,9 @@ namespace dem
               plane_stress ||
               e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares);
           const double p1 = reanchor ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
-          energy.plastic += e.volume0[k] * (volumetric_energy_density(k, p0, tszz_[k]) -
-                                            volumetric_energy_density(k, p1, szz));
+          energy.plastic += e.volume0[k] * element_j(k) *
+                            (volumetric_energy_density(k, p0, tszz_[k]) -
+                             volumetric_energy_density(k, p1, szz));
           e.p_side[k] = p1;
         }
       }
@@ -859,7 +860,6 @@ namespace dem
   {
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
-    const bool backward_euler = prm.plane_state == PlaneState::plane_strain;
     for (std::size_t k = 0; k < np; ++k)
     {
       if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
@@ -889,17 +889,19 @@ namespace dem
         // correction itself: the drop alone counts the trial overshoot (first order in
         // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
         // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
-        // (subtracting their correction's energy too gave 0.41 % and 3.6 %). Plane
-        // strain only: the plane-stress map also holds the elastic sigma_zz
-        // corrections, whose energy is not an overshoot (the quasi-static shear of
-        // Bonds.Welding* went from 0.11 % to 1.55 % with it).
+        // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
+        // Plane stress too since 2026-12-13: it was plane strain only, because in the
+        // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
+        // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
+        // cancelling the unbooked J - 1 work of the face areas. With the energies
+        // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
+        // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
+        // at 2.28 % without and 0.30 % with it (5.24 % before either change).
         energy.plastic += spring0 -
                           pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                          (backward_euler ? pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta,
-                                                               tb0 - tb, p_trial_[a] - e.p_side[a],
-                                                               p_trial_[b] - e.p_side[b])
-                                          : 0.0) +
-                          aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
+                          pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                             p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                          pair_j(k) * aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
       if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
@@ -1153,7 +1155,8 @@ namespace dem
     const double qa = p.q_ij[k], qb = p.q_ji[k];
     const double pbar = (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb);
     const double da = sa - pbar, db = sb - pbar;
-    return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
+    return pair_j(k) *
+           (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
             e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
            (4.0 * mc_.G);
   }
@@ -1177,7 +1180,8 @@ namespace dem
       u += p.weight[k] * pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k],
                                      e.p_side[p.i[k]], e.p_side[p.j[k]], p.tau_f[k]);
     for (std::size_t k = 0; k < e.n_local; ++k)
-      u += e.vol_weight[k] * e.volume0[k] * volumetric_energy_density(k, e.p_side[k], e.szz[k]);
+      u += e.vol_weight[k] * e.volume0[k] * element_j(k) *
+           volumetric_energy_density(k, e.p_side[k], e.szz[k]);
     return u;
   }
 

@@ -207,6 +207,25 @@ namespace dem
         area *= 0.5 * (jr_[p.i[k]] / p.q_ij[k] + jr_[p.j[k]] / p.q_ji[k]);
       return area;
     }
+    /// Volume ratio the forces of pair k carry: face_area() over its value at J = 1 (1
+    /// with FaceArea::reference). Every energy of the pair (springs, slip work, the
+    /// side-mismatch loss) is booked per reference volume times this factor, and an
+    /// element's own terms times element_j(), so that the energies stay the potential of
+    /// the forces where J departs from 1 (surface and debris elements, whose pair-based
+    /// ln J drifts under plastic flow: docs/sliding.md, "What carries the balance error").
+    double pair_j(std::size_t k) const
+    {
+      if (prm.face_area != FaceArea::current || jr_.size() != e.size())
+        return 1.0;
+      const int a = p.i[k], b = p.j[k];
+      const double qa = p.q_ij[k], qb = p.q_ji[k];
+      return (jr_[a] / qa + jr_[b] / qb) / (e.radius[a] / qa + e.radius[b] / qb);
+    }
+    double element_j(std::size_t el) const
+    {
+      return prm.face_area == FaceArea::current && jr_.size() == e.size() ? jr_[el] / e.radius[el]
+                                                                          : 1.0;
+    }
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
