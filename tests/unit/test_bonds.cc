@@ -396,10 +396,9 @@ namespace
     EXPECT_LT(worst_p, 1e-12);
     // the issue: 1 % (of the initial kinetic energy, the work done on the bodies).
     // KNOWN GAP (plane stress; the issue asks for the balance without naming the
-    // state): 1.2 % here. Without welding and fracture the same impact closes to 0.38 %,
-    // with welding alone 0.99 %; at 2 x 30 m/s the drop-based plastic dissipation of
-    // plane stress counts the trial overshoot (first order in the step's strain
-    // increment): 7.9 %. Plane strain (backward Euler): 0.38 % here, 0.72 % at 30 m/s.
+    // state): 1.3 % here (1.2 % when plane stress booked the plastic drop, before
+    // 2026-12-13). Without welding and fracture the same impact closed to 0.38 %,
+    // with welding alone 0.99 %. Plane strain: 0.38 % here, 0.72 % at 30 m/s.
     if (ps == PlaneState::plane_stress && worst_e >= 0.01 && !std::getenv("FDC_KNOWN_GAPS"))
       std::printf("KNOWN GAP plane stress collision: worst |E - E0| / E0 = %.3g (limit 0.01)\n",
                   worst_e);

@@ -131,7 +131,8 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
         name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic, e.damping,
         rel, worst, e.plastic / e.external, res.summary.steps, e.closure, e.closure / e.external);
     // issue 2: the balance closes within 1 % of the external work
-    // KNOWN GAP (issue 2 open): plane strain closes to 1.2 %, plane stress to 0.9 %.
+    // KNOWN GAP (issue 2 open): plane strain closes to 1.001 %, plane stress to 0.77 %
+    // (1.2 % and 0.9 % before the energies were booked at the forces' J, 2026-12-13).
     // With the pair-based closure everywhere both close to 0.2 %: the rest is the work
     // the geometric closures' D terms do on the pair-based volume at finite plastic
     // strain, measured by the closure-work diagnostic (1.28 % plane strain, 0.75 %
