@@ -205,7 +205,7 @@ namespace
     }
   }
 
-  dem::SlideRun small_run(dem::PlaneState ps)
+  dem::SlideRun small_run(dem::PlaneState ps, double distance = 2e-6, double interval = 0.25e-6)
   {
     dem::Material m = test::bronze();
     dem::DEMParameters d;
@@ -215,8 +215,8 @@ namespace
     sp.length = 100e-6;
     sp.height = 50e-6;
     dem::SlideRunParameters rp;
-    rp.sliding_distance = 2e-6;
-    rp.output_interval = 0.25e-6;
+    rp.sliding_distance = distance;
+    rp.output_interval = interval;
     return dem::SlideRun(m, d, sp, rp);
   }
 
@@ -250,6 +250,53 @@ namespace
                   ps == dem::PlaneState::plane_stress ? "plane stress" : "plane strain",
                   a.sys.e.size(), a.distance() * 1e6, a.rows.back().cof,
                   a.rows.back().pairs.touching);
+    }
+  }
+
+  // Energy balance of a sliding scene (issue 4's summary figure, here asserted): the
+  // small scene slid 6 um, with welding, fracture and debris. Every booking is per
+  // reference volume times the J the forces carry, and the pair springs' plastic
+  // dissipation is backward Euler (docs/sliding.md). Before that (J = 1 bookings, the
+  // plastic drop in plane stress) the same scene in the app closed to 2.3 % in plane
+  // stress, and the quick scene (200 x 100 um, 40 um) to 7.2 % / 4.8 %.
+  TEST(Slide, EnergyBalanceClosesInASlidingScene)
+  {
+    for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
+    {
+      dem::SlideRun a = small_run(ps, 6e-6, 0.5e-6);
+      double worst = 0.0;
+      while (!a.done())
+      {
+        a.step_to_next_output();
+        const dem::SlideRow &r = a.observe();
+        // rows that have done work: plastic flow under a loaded platen
+        if (r.energy.plastic > 0.5 * r.energy.external)
+          worst = std::max(worst, std::abs(r.energy.balance()) / r.energy.external);
+      }
+      const dem::SlideRow &r = a.rows.back();
+      const dem::EnergyReport &e = r.energy;
+      const double rel = e.balance() / e.external;
+      std::printf("%s: slide %.2f um, external %.3e J: plastic %.3f, friction %.3f, fracture "
+                  "%.3f, welding %.3f, elastic %.3f, kinetic %.3f of it; welded %.2e m^2, "
+                  "broken %.2e m^2; balance %.2e (worst row %.2e), closure work %.2e\n",
+                  ps == dem::PlaneState::plane_stress ? "plane stress" : "plane strain",
+                  a.distance() * 1e6, e.external, e.plastic / e.external,
+                  e.friction / e.external, e.fracture / e.external, e.welding / e.external,
+                  e.elastic / e.external, e.kinetic / e.external, r.welded_area,
+                  r.broken_area, rel, worst, e.closure / e.external);
+      // the scene must exercise what the balance books: plastic flow dominating,
+      // friction, and welds made and broken
+      EXPECT_GT(e.plastic, 0.5 * e.external);
+      EXPECT_GT(e.friction, 0.0);
+      EXPECT_GT(r.welded_area, 0.0);
+      EXPECT_GT(r.broken_area, 0.0);
+      // plane stress: 1 %, the issue-2 limit for plasticity in a tension test, at every
+      // row that has done plastic work (measured: worst row 0.62 %, -0.03 % at the end).
+      // Plane strain, KNOWN GAP: 1.1-2.1 % over most of the slide (0.5 % at the end);
+      // the closure's D-term work (not in the balance, -0.6..+0.4 % here) does not
+      // explain it. Asserted at 3 % (measured 2.06 % + a third) so that a regression
+      // shows; the 1 % is not met.
+      EXPECT_LT(worst, ps == dem::PlaneState::plane_stress ? 0.01 : 0.03);
     }
   }
 
