@@ -3,7 +3,10 @@
 distance, instantaneous and window mean, like the paper's Fig. 6) and, for every
 snapshot, OUTPUT_DIR/zone_NNNN.png: the contact zone coloured by origin, by bonded
 piece (bodies grey, fragments in colours) and by plastic strain (Figs. 2-7).
-Usage: slide_pictures.py OUTPUT_DIR"""
+Usage: slide_pictures.py OUTPUT_DIR [--x-window X0 X1]
+  --x-window X0 X1: draw the contact zone between x = X0 and X1 (um) only (the
+  paper's 1000 um scene is too wide for one picture at element resolution).
+A run in progress (no summary.json yet) is drawn from its tables and snapshots."""
 import csv
 import glob
 import json
@@ -43,7 +46,7 @@ def cof_picture(out):
     ax2 = ax.twinx()
     ax2.plot(s, frag, lw=1, color="C3", label="fragments")
     ax2.set_ylabel("fragments", color="C3")
-    summary = json.load(open(os.path.join(out, "summary.json")))
+    summary = load_summary(out)
     # stage boundaries (green, as in the paper's Fig. 6) and the stage III mean
     for key in ("stage_I_end_m", "stage_III_start_m"):
         x = summary.get(key, 0.0) * 1e6
@@ -52,20 +55,37 @@ def cof_picture(out):
     if summary.get("stage_III_reached"):
         ax.axhline(summary["mean_cof_stage_III"], color="k", ls="--", lw=1,
                    label="stage III mean %.3f" % summary["mean_cof_stage_III"])
-    ax.set_title("%s, %s: %d elements; stages %s" % (summary.get("model", ""),
-                 summary.get("plane_state", ""), summary["elements"],
-                 summary.get("stages", "?").split(" (")[0]), fontsize=9)
+    if summary:
+        ax.set_title("%s, %s: %d elements; stages %s" % (summary.get("model", ""),
+                     summary.get("plane_state", ""), summary["elements"],
+                     summary.get("stages", "?").split(" (")[0]), fontsize=9)
+    else:
+        ax.set_title("run in progress: %.1f um of sliding (no summary.json yet)" % s[-1],
+                     fontsize=9)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper right", fontsize=8)
     save(fig, os.path.join(out, "cof.png"))
 
 
-def zone_picture(out, h5file, d, summary=None):
+def load_summary(out):
+    path = os.path.join(out, "summary.json")
+    return json.load(open(path)) if os.path.exists(path) else {}
+
+
+def zone_picture(out, h5file, d, summary=None, window=None):
     with h5py.File(h5file, "r") as f:
         x, y = f["x"][:], f["y"][:]
         origin, piece, eps = f["origin"][:], f["fragment"][:], f["eps_p"][:]
         t, dist = f["time_distance"][:]
+    if d is None:
+        # no summary: the generator lays the lattice row by row, so the first
+        # two elements are neighbours of the base row, one element size apart
+        d = float(np.hypot(x[1] - x[0], y[1] - y[0]))
+    bodies = {piece[0], piece[-1]}  # the pieces holding the first and the last element
+    if window:
+        keep = (x >= window[0] * 1e-6) & (x <= window[1] * 1e-6)
+        x, y, origin, piece, eps = x[keep], y[keep], origin[keep], piece[keep], eps[keep]
     # the contact zone: where the two origins meet, +- 12 element sizes
     lo = y[origin == 0].max() if np.any(origin == 0) else y.min()
     hi = y[origin == 1].min() if np.any(origin == 1) else y.max()
@@ -74,8 +94,6 @@ def zone_picture(out, h5file, d, summary=None):
         # coupled: the DEM is only the layers; show all of it, bands included
         ymin, ymax = y.min() - d, y.max() + d
     sel = (y > ymin) & (y < ymax)
-    # bodies: the pieces holding the first and the last element
-    bodies = {piece[0], piece[-1]}
     width = 13.0
     aspect = (ymax - ymin) / (x.max() - x.min() + d)
     fig, axs = plt.subplots(3, 1, figsize=(width, max(3.0, 3 * width * aspect + 1.5)), sharex=True)
@@ -112,16 +130,28 @@ def zone_picture(out, h5file, d, summary=None):
     axs[2].set_xlabel("x (um)")
     fig.tight_layout()
     base = os.path.basename(h5file).replace("snapshot_", "zone_").replace(".h5", ".png")
+    if window:
+        base = base.replace(".png", "_x%g-%g.png" % (window[0], window[1]))
     save(fig, os.path.join(out, base))
 
 
 def main():
-    out = sys.argv[1]
+    args = sys.argv[1:]
+    window = None
+    if "--x-window" in args:
+        i = args.index("--x-window")
+        window = (float(args[i + 1]), float(args[i + 2]))
+        if not window[0] < window[1]:
+            sys.exit("slide_pictures.py: --x-window X0 X1 needs X0 < X1 (um)")
+        del args[i:i + 3]
+    if len(args) != 1:
+        sys.exit(__doc__)
+    out = args[0]
     cof_picture(out)
-    summary = json.load(open(os.path.join(out, "summary.json")))
-    d = summary["element_size_m"]
+    summary = load_summary(out)
+    d = summary.get("element_size_m")
     for h5 in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
-        zone_picture(out, h5, d, summary)
+        zone_picture(out, h5, d, summary, window)
 
 
 if __name__ == "__main__":
