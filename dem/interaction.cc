@@ -321,8 +321,8 @@ namespace dem
       // partial pair keeps k of its bonded shear (and of its tension); with full
       // weights the uncapped bonded shear of welding pairs booked up to 10 times the
       // work of an output interval of a sliding run as dissipation
-      const double aa = e.volume0[a] * pw_a_[k] * pair_j(k),
-                   ab = e.volume0[b] * pw_b_[k] * pair_j(k);
+      const double jk = pair_j(k);
+      const double aa = e.volume0[a] * pw_a_[k] * jk, ab = e.volume0[b] * pw_b_[k] * jk;
       const double ds = sa - sb, dt = ta - tb;
       const bool partial = stage != stage_of(PairStage::unlinked);
       const double kk = partial ? p.k_link[k] : 1.0;

@@ -552,8 +552,8 @@ namespace dem
         // pair-based and metric closures, which have a potential
         const double pm = 0.5 * (p_old + e.p_side[k]);
         const double cv = (3.0 - D * (2.0 + mc_.c_zz)) / (4.0 * mc_.G * D);
-        energy.closure +=
-            e.volume0[k] * element_j(k) * (pm * A / two_g - cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
+        energy.closure += e.volume0[k] * element_j(k) *
+                          (pm * A / two_g - cv * (e.p_side[k] * e.p_side[k] - p_old * p_old));
       }
       e.szz[k] += dszz;
     }
