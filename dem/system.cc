@@ -897,11 +897,13 @@ namespace dem
         // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
         // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
         // at 2.28 % without and 0.30 % with it (5.24 % before either change).
-        energy.plastic += spring0 -
-                          pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                          pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                             p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-                          pair_j(k) * aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G);
+        // (all per reference volume, times the J of the pair's forces)
+        energy.plastic +=
+            pair_j(k) *
+            (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+             pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+             aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
       if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
@@ -1155,8 +1157,7 @@ namespace dem
     const double qa = p.q_ij[k], qb = p.q_ji[k];
     const double pbar = (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb);
     const double da = sa - pbar, db = sb - pbar;
-    return pair_j(k) *
-           (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
+    return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
             e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
            (4.0 * mc_.G);
   }

@@ -219,13 +219,16 @@ namespace dem
         return 1.0;
       const int a = p.i[k], b = p.j[k];
       const double qa = p.q_ij[k], qb = p.q_ji[k];
-      return (jr_[a] / qa + jr_[b] / qb) / (e.radius[a] / qa + e.radius[b] / qb);
+      // (jr_a / qa + jr_b / qb) / (R_a / qa + R_b / qb) with one division
+      return (jr_[a] * qb + jr_[b] * qa) / (e.radius[a] * qb + e.radius[b] * qa);
     }
     double element_j(std::size_t el) const
     {
       return prm.face_area == FaceArea::current && jr_.size() == e.size() ? jr_[el] / e.radius[el]
                                                                           : 1.0;
     }
+    /// Spring energy of linked pair k per reference volume (times pair_j(k) it is
+    /// the pair's share of elastic_energy())
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
                               double pb) const;
     double volumetric_energy_density(std::size_t k, double P, double szz) const;
