@@ -398,7 +398,8 @@ namespace
     // KNOWN GAP (plane stress; the issue asks for the balance without naming the
     // state): 1.3 % here (1.2 % when plane stress booked the plastic drop, before
     // 2026-12-13). Without welding and fracture the same impact closed to 0.38 %,
-    // with welding alone 0.99 %. Plane strain: 0.38 % here, 0.72 % at 30 m/s.
+    // with welding alone 0.99 %. Plane strain: 0.84 % here. At 2 x 30 m/s (by hand):
+    // plane stress 1.5 % (8.4 % with the drop booking), plane strain 2.2 %.
     if (ps == PlaneState::plane_stress && worst_e >= 0.01 && !std::getenv("FDC_KNOWN_GAPS"))
       std::printf("KNOWN GAP plane stress collision: worst |E - E0| / E0 = %.3g (limit 0.01)\n",
                   worst_e);
