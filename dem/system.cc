@@ -773,10 +773,20 @@ namespace dem
           // measures are not affine under non-affine plastic flow, and keeping P let
           // it ratchet to -4.9 GPa against sigma_m = -0.65 GPa on debris in the
           // sliding scene
+          // Least-squares elements keep P, unless it has come loose from the mean
+          // stress by more than half the initial yield stress (2026-12-13): under
+          // strongly non-affine flow of a full neighbourhood (welds that do not break,
+          // pairs stretched to 2x at W_fract = 4 x 141 MJ/m^3, plane strain) P
+          // ratcheted to -21 GPa against sigma_m = -0.5 GPa while the side springs
+          // carried the difference, and the elastic energy of that split grew to 64 %
+          // of the work (balance error 63 %); healthy elements stay within a few
+          // percent of sigma_y of (lambda / K) sigma_m and never reach the bound
+          const double p_anchor = c.lambda / c.K * (sxx + syy + szz) / 3.0;
           const bool reanchor =
               plane_stress ||
-              e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares);
-          const double p1 = reanchor ? c.lambda / c.K * (sxx + syy + szz) / 3.0 : p0 + padd;
+              e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares) ||
+              std::abs(p0 + padd - p_anchor) > 0.5 * material.yield_stress;
+          const double p1 = reanchor ? p_anchor : p0 + padd;
           energy.plastic += e.volume0[k] * element_j(k) *
                             (volumetric_energy_density(k, p0, tszz_[k]) -
                              volumetric_energy_density(k, p1, szz));

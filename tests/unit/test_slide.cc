@@ -259,6 +259,8 @@ namespace
   // dissipation is backward Euler (docs/sliding.md). Before that (J = 1 bookings, the
   // plastic drop in plane stress) the same scene in the app closed to 2.3 % in plane
   // stress, and the quick scene (200 x 100 um, 40 um) to 7.2 % / 4.8 %.
+  // (The test fails on both: 3.06 % plane stress before the bookings, 2.06 % plane
+  // strain before the P re-anchor.)
   TEST(Slide, EnergyBalanceClosesInASlidingScene)
   {
     for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
@@ -290,13 +292,12 @@ namespace
       EXPECT_GT(e.friction, 0.0);
       EXPECT_GT(r.welded_area, 0.0);
       EXPECT_GT(r.broken_area, 0.0);
-      // plane stress: 1 %, the issue-2 limit for plasticity in a tension test, at every
-      // row that has done plastic work (measured: worst row 0.62 %, -0.03 % at the end).
-      // Plane strain, KNOWN GAP: 1.1-2.1 % over most of the slide (0.5 % at the end);
-      // the closure's D-term work (not in the balance, -0.6..+0.4 % here) does not
-      // explain it. Asserted at 3 % (measured 2.06 % + a third) so that a regression
-      // shows; the 1 % is not met.
-      EXPECT_LT(worst, ps == dem::PlaneState::plane_stress ? 0.01 : 0.03);
+      // 1 %, the issue-2 limit for plasticity in a tension test, at every row that has
+      // done plastic work. Measured: plane stress worst row 0.62 % (-0.03 % at the
+      // end); plane strain 0.31 % (0.17 % at the end) since least-squares elements
+      // re-anchor a P that has come loose from the mean stress (System::return_pass;
+      // 2.06 % before, when P ratcheted on strongly distorted full neighbourhoods)
+      EXPECT_LT(worst, 0.01);
     }
   }
 
