@@ -779,8 +779,8 @@ namespace dem
           // pairs stretched to 2x at W_fract = 4 x 141 MJ/m^3, plane strain) P
           // ratcheted to -21 GPa against sigma_m = -0.5 GPa while the side springs
           // carried the difference, and the elastic energy of that split grew to 64 %
-          // of the work (balance error 63 %); healthy elements stay within a few
-          // percent of sigma_y of (lambda / K) sigma_m and never reach the bound
+          // of the work (balance error 63 %). No element of the tension, shear and
+          // free-face tests reaches the bound (their printouts are unchanged by it)
           const double p_anchor = c.lambda / c.K * (sxx + syy + szz) / 3.0;
           const bool reanchor =
               plane_stress ||
