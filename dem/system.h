@@ -197,13 +197,18 @@ namespace dem
     void return_pass();
     void correction_force_pass();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
+    /// FaceArea::current and the J R of the elements computed (the return pass)
+    bool current_areas() const
+    {
+      return prm.face_area == FaceArea::current && jr_.size() == e.size();
+    }
     /// Face area of pair k for its forces: S0 x weight, times the mean of both sides'
     /// J R / q with FaceArea::current (virial consistency; J includes the plane-stress
     /// thickness change)
     double face_area(std::size_t k, double weight) const
     {
       double area = p.area0[k] * weight;
-      if (prm.face_area == FaceArea::current && jr_.size() == e.size())
+      if (current_areas())
         area *= 0.5 * (jr_[p.i[k]] / p.q_ij[k] + jr_[p.j[k]] / p.q_ji[k]);
       return area;
     }
@@ -215,7 +220,7 @@ namespace dem
     /// ln J drifts under plastic flow: docs/sliding.md, "What carries the balance error").
     double pair_j(std::size_t k) const
     {
-      if (prm.face_area != FaceArea::current || jr_.size() != e.size())
+      if (!current_areas())
         return 1.0;
       const int a = p.i[k], b = p.j[k];
       const double qa = p.q_ij[k], qb = p.q_ji[k];
@@ -224,8 +229,7 @@ namespace dem
     }
     double element_j(std::size_t el) const
     {
-      return prm.face_area == FaceArea::current && jr_.size() == e.size() ? jr_[el] / e.radius[el]
-                                                                          : 1.0;
+      return current_areas() ? jr_[el] / e.radius[el] : 1.0;
     }
     /// Spring energy of linked pair k per reference volume (times pair_j(k) it is
     /// the pair's share of elastic_energy())

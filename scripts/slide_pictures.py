@@ -140,7 +140,10 @@ def main():
     window = None
     if "--x-window" in args:
         i = args.index("--x-window")
-        window = (float(args[i + 1]), float(args[i + 2]))
+        try:
+            window = (float(args[i + 1]), float(args[i + 2]))
+        except (IndexError, ValueError):
+            sys.exit("slide_pictures.py: --x-window needs two numbers X0 X1 (um)")
         if not window[0] < window[1]:
             sys.exit("slide_pictures.py: --x-window X0 X1 needs X0 < X1 (um)")
         del args[i:i + 3]
