@@ -242,6 +242,25 @@ int main(int argc, char **argv)
     }
     const bool coupled = sp.model == "coupled";
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
+    // MPI (mpirun -np N coupled_slide ...): the FE blocks are distributed over
+    // the ranks, the DEM is replicated (every rank builds and steps the same
+    // system, coupling/handshake.h). Rank 0 prints and writes the tables,
+    // snapshots, summary and pictures; every rank writes its own checkpoint
+    // (its FE part); decisions to stop are taken together.
+    const MPI_Comm comm = MPI_COMM_WORLD;
+    const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+    const bool root = rank == 0;
+    if (!root && !std::freopen("/dev/null", "w", stdout)) // the progress lines: rank 0's
+      throw std::runtime_error("cannot silence the standard output of MPI rank " + std::to_string(rank));
+    auto write_file = [&](const std::string &path, const std::string &data)
+    {
+      if (root)
+        dem::write_file_atomic(path, data);
+    };
+    // true on every rank if it is on any (collective)
+    auto any_rank = [&](bool b)
+    { return ranks > 1 ? dealii::Utilities::MPI::max(b ? 1 : 0, comm) != 0 : b; };
 
     dealii::TimerOutput timer(std::cout, dealii::TimerOutput::never,
                               dealii::TimerOutput::wall_times);
@@ -269,8 +288,11 @@ int main(int argc, char **argv)
     }
     // the output directory must be writable before hours of work
     dem::make_directories(out.directory);
-    dem::write_file_atomic(out.directory + "/.write_test", "");
-    std::remove((out.directory + "/.write_test").c_str());
+    {
+      const std::string probe = out.directory + "/.write_test" + (root ? "" : "." + std::to_string(rank));
+      dem::write_file_atomic(probe, "");
+      std::remove(probe.c_str());
+    }
 
     const auto &sc = run.scene;
     std::printf("coupled_slide: Model = %s, %s, %.4g x %.4g um, d = %.3g um: %zu elements "
@@ -281,11 +303,15 @@ int main(int argc, char **argv)
     if (cs)
       std::printf("  coupled: DEM layers of %.3g um below / above the valleys, overlap bands "
                   "[%.4g, %.4g] and [%.4g, %.4g] um (%zu + %zu multiplier nodes), FE blocks of "
-                  "%zu cells (%zu + %zu pads move with them)\n",
+                  "%zu cells (%zu + %zu pads move with them)%s\n",
                   sp.coupling.dem_layer * 1e6, cs->lower.y_fe * 1e6, cs->lower.y_dem * 1e6,
                   cs->upper.y_dem * 1e6, cs->upper.y_fe * 1e6, cs->lower.hs->n_multipliers(),
                   cs->upper.hs->n_multipliers(), cs->fe_cells(), cs->lower.pads.size(),
-                  cs->upper.pads.size());
+                  cs->upper.pads.size(),
+                  ranks > 1 ? (", on " + std::to_string(ranks) +
+                               " MPI ranks (the FE distributed, the DEM on every rank)")
+                                  .c_str()
+                            : "");
     std::printf("  surfaces: Sm %.2f / %.2f um (requested %.2f), Rmax %.2f / %.2f um (requested "
                 "%.2f), %zu / %zu asperities\n",
                 sc.lower.sm * 1e6, sc.upper.sm * 1e6, sp.scene.sm * 1e6, sc.lower.rmax * 1e6,
@@ -301,8 +327,8 @@ int main(int argc, char **argv)
     std::string ts = timeseries_header(), fr = fragments_header();
     auto write_tables = [&]()
     {
-      dem::write_file_atomic(out.directory + "/timeseries.csv", ts);
-      dem::write_file_atomic(out.directory + "/fragments.csv", fr);
+      write_file(out.directory + "/timeseries.csv", ts);
+      write_file(out.directory + "/fragments.csv", fr);
     };
     std::vector<double> snaps = sp.out.snapshots;
     if (snaps.empty())
@@ -316,7 +342,8 @@ int main(int argc, char **argv)
       dealii::TimerOutput::Scope t(timer, "snapshots");
       output::SnapshotData d = output::collect(run.sys, a.components.label, run.distance());
       const auto idx = static_cast<unsigned int>(written.size());
-      output::write_snapshot(out.directory, idx, d);
+      if (root)
+        output::write_snapshot(out.directory, idx, d);
       // the XDMF index needs only sizes and times: keep light copies
       output::SnapshotData light;
       light.time = d.time;
@@ -325,7 +352,8 @@ int main(int argc, char **argv)
       written.push_back(std::move(light));
       written_idx.push_back(idx);
       snap_distances.push_back(run.distance());
-      output::write_xdmf(out.directory, written, written_idx);
+      if (root)
+        output::write_xdmf(out.directory, written, written_idx);
     };
     std::size_t out_index = 0;
     double wall_before = 0.0; // wall time of the runs this one continues, s
@@ -333,8 +361,11 @@ int main(int argc, char **argv)
     // checkpoints (Output/Checkpoint interval, Run/Wall time limit, --restart):
     // the settings a restart must share, the app's own state (tables so far,
     // snapshots written, row counter, wall time), then the model's
-    const std::string settings = restart_settings(prm);
-    const std::string ck_path = out.directory + "/checkpoint.bin";
+    // (on N > 1 ranks each rank has its own file, and a restart needs N ranks)
+    const std::string settings =
+        restart_settings(prm) + (ranks > 1 ? "MPI ranks = " + std::to_string(ranks) + "\n" : "");
+    const std::string ck_path =
+        out.directory + "/checkpoint.bin" + (root ? "" : ".rank" + std::to_string(rank));
     auto app_state = [&](auto &ar)
     {
       ar.section("coupled_slide");
@@ -378,7 +409,7 @@ int main(int argc, char **argv)
     {
       dealii::TimerOutput::Scope t(timer, "checkpoints");
       std::ifstream f(ck_path, std::ios::binary);
-      if (!f)
+      if (any_rank(!f))
         throw std::invalid_argument("--restart: no checkpoint " + ck_path +
                                     " (Output/Checkpoint interval or Run/Wall time limit "
                                     "write one; Output/Directory must be the run's)");
@@ -403,6 +434,11 @@ int main(int argc, char **argv)
         run.load(r);
       if (!r.at_end())
         throw std::runtime_error(ck_path + ": data after the end of the checkpoint");
+      if (ranks > 1 && dealii::Utilities::MPI::min(run.sys.step_count, comm) !=
+                           dealii::Utilities::MPI::max(run.sys.step_count, comm))
+        throw std::runtime_error("--restart: the ranks' checkpoints (" + out.directory +
+                                 "/checkpoint.bin*) are of different steps (a run stopped while "
+                                 "writing them?)");
       if (run.rows.empty() || run.distance() > sp.run.sliding_distance + 0.5 * sp.out.output_interval)
         throw std::invalid_argument(
             "--restart: the checkpoint is at a slide of " + std::to_string(run.distance() * 1e6) +
@@ -489,13 +525,13 @@ int main(int argc, char **argv)
             .num("steps", static_cast<double>(run.sys.step_count))
             .num("time_step_s", dt)
             .num("stability_bound_s", run.sys.critical_time_step());
-        dem::write_file_atomic(out.directory + "/summary.json", j.str());
+        write_file(out.directory + "/summary.json", j.str());
         throw std::runtime_error("coupled_slide: " + bad + ". The output up to the last row (" +
                                  out.directory +
                                  "/timeseries.csv, summary.json with \"stable\": false) is kept");
       }
       const bool over_time = sp.wall_time_limit > 0 && wall >= sp.wall_time_limit;
-      const bool stop = !resumed && !last && !pilot && (over_time || stop_signal);
+      const bool stop = !resumed && !last && !pilot && any_rank(over_time || stop_signal);
       if (!resumed && !pilot &&
           (run.distance() >= next_checkpoint - 0.25 * sp.out.output_interval ||
            (last && sp.out.checkpoint_interval > 0) || stop))
@@ -508,6 +544,8 @@ int main(int argc, char **argv)
         char why[64];
         if (over_time)
           std::snprintf(why, sizeof why, "Run/Wall time limit = %g s", sp.wall_time_limit);
+        else if (!stop_signal)
+          std::snprintf(why, sizeof why, "a signal or the wall time limit on another MPI rank");
         else
           std::snprintf(why, sizeof why, "%s", stop_signal == SIGTERM ? "SIGTERM" : "SIGINT");
         std::printf("  stopped at %s: slide %.4g um of %.4g, step %zu; checkpoint %s, tables up "
@@ -530,6 +568,13 @@ int main(int argc, char **argv)
         catch (const std::exception &ex)
         {
           step_failure = ex.what();
+          // on one rank only (the FE return of its cells) the others would wait
+          // for it in the next exchange: stop them all
+          if (ranks > 1)
+          {
+            std::fprintf(stderr, "coupled_slide: error on MPI rank %u: %s\n", rank, ex.what());
+            MPI_Abort(comm, 1);
+          }
         }
       }
       ++out_index;
@@ -644,7 +689,7 @@ int main(int argc, char **argv)
       for (std::size_t b = 0; b < bins; ++b)
         os << (static_cast<double>(b) + 0.5) * sc.length / static_cast<double>(bins) << ','
            << cf[b] << '\n', total += cf[b];
-      dem::write_file_atomic(out.directory + "/contact_forces.csv", os.str());
+      write_file(out.directory + "/contact_forces.csv", os.str());
       j.num("press_hold_time_s", sp.run.press_hold)
           .num("normal_approach_m", a)
           .num("contact_force_total_N", total);
@@ -741,7 +786,7 @@ int main(int argc, char **argv)
         std::printf("  the damage reaches so deep that the layers would hold every element: run "
                     "Model = pure DEM (or a taller scene)\n");
     }
-    dem::write_file_atomic(out.directory + "/summary.json", j.str());
+    write_file(out.directory + "/summary.json", j.str());
     if (cs)
     {
       const double tw = cs->time_fe + cs->time_dem + cs->time_coupling;
@@ -772,7 +817,7 @@ int main(int argc, char **argv)
     else
       std::printf("\n");
     timer.print_summary();
-    if (out.picture)
+    if (out.picture && root)
     {
       dealii::TimerOutput::Scope t(timer, "pictures");
       // Debian's interpreter, which has python3-matplotlib and python3-h5py

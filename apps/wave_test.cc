@@ -125,7 +125,10 @@ int main(int argc, char **argv)
     const WaveList list = parse_waves(prm);
     const app::OutputParameters out = app::parse_output(prm);
     if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      throw std::invalid_argument("wave_test runs on one MPI rank (the handshake is serial)");
+      throw std::invalid_argument(
+          "wave_test runs on one MPI rank: its reflection measures pair the coupled block's FE "
+          "nodes with those of a reference block, which a partition would put on other ranks "
+          "(the handshake itself runs on any number: coupled_slide under mpirun)");
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = list.waves.size() * list.directions.size() * list.angles.size() *
                           list.lambdas.size();

@@ -15,8 +15,9 @@
 
 namespace coupling
 {
-  /// Calls f(local entry, component, node position) once for every FE entry of
-  /// the block's locally owned cells.
+  /// Calls f(local entry, component, node position) once for every locally
+  /// owned FE entry (of the block's locally owned cells): over all ranks, each
+  /// entry once, so sums over it need only an MPI sum.
   template <typename F>
   void for_each_fe_entry(const fem::Block &b, F &&f)
   {
@@ -31,6 +32,8 @@ namespace coupling
       cell->get_dof_indices(g);
       for (unsigned int i = 0; i < g.size(); ++i)
       {
+        if (!part.in_local_range(g[i]))
+          continue; // a ghost: its owner visits it
         const unsigned int li = part.global_to_local(g[i]);
         if (seen[li])
           continue;
@@ -53,6 +56,7 @@ namespace coupling
     double dt_factor = 0.2; ///< DEM time step factor (of d / c_p); the FE uses the same dt
     dem::PlaneState ps = dem::PlaneState::plane_strain;
     dem::Material mat; // the paper's bronze by default
+    MPI_Comm comm = MPI_COMM_WORLD; ///< the FE block's ranks (the DEM is on every rank)
 
     std::unique_ptr<fem::Block> fe;
     dem::System dem;
@@ -88,7 +92,7 @@ namespace coupling
                             ke += 0.5 * m.local_element(li) * v.local_element(li) *
                                   v.local_element(li) * d;
                         });
-      return 2 * ke;
+      return 2 * dealii::Utilities::MPI::sum(ke, fe->communicator());
     }
 
     double length() const { return nx * d; }
@@ -139,7 +143,7 @@ namespace coupling
       fem::FEMParameters fp;
       fp.plane_state = ps;
       fp.time_step = dem.dt();
-      fe = std::make_unique<fem::Block>(MPI_COMM_WORLD, mat, fp, mp);
+      fe = std::make_unique<fem::Block>(comm, mat, fp, mp);
       const OverlapWeights ww = *w;
       fe->set_weight([ww](const dealii::Point<2> &p) { return ww.fe_weight(p[1]); });
       fe->set_initial(u0, v0);

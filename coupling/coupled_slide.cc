@@ -29,7 +29,7 @@ namespace coupling
 
   CoupledSlide::CoupledSlide(const dem::Material &mat, const dem::DEMParameters &dem_prm,
                              const dem::SlideSceneParameters &sp,
-                             const dem::SlideRunParameters &rp, const CoupledSlideParameters &cp)
+                             const dem::SlideRunParameters &rp, const CoupledSlideParameters &cp, MPI_Comm comm)
       : cp_(cp)
   {
     const double d = dem_prm.element_size;
@@ -126,8 +126,8 @@ namespace coupling
     mu.y0 = upper.y_dem;
     mu.height = geo.h_total + 0.5 * row - mu.y0;
     mu.fine_face = fem::FineFace::bottom;
-    lower.fe = std::make_unique<fem::Block>(MPI_COMM_WORLD, mat, fp, ml);
-    upper.fe = std::make_unique<fem::Block>(MPI_COMM_WORLD, mat, fp, mu);
+    lower.fe = std::make_unique<fem::Block>(comm, mat, fp, ml);
+    upper.fe = std::make_unique<fem::Block>(comm, mat, fp, mu);
     // the same ramps as the pure-DEM base and platen
     dem::BoundaryGroup base_ramp, press_ramp;
     base_ramp.ramp_start = sp.pressure_ramp, base_ramp.ramp_time = sp.speed_ramp;
@@ -147,19 +147,23 @@ namespace coupling
       b->hs->fine_damping = cp.fine_damping;
       b->hs->lumped = cp.lumped;
     }
-    // the FE entries the observers read: the base's x, the top's y
+    // the FE entries the observers read: the base's x, the top's y, each at its
+    // leftmost node (the choice does not depend on the partition); the rank
+    // that owns it keeps its local entry, the others -1
     auto entry_at = [&](const fem::Block &blk, unsigned int comp, double y, const char *what)
     {
       int found = -1;
+      double x_found = std::numeric_limits<double>::infinity();
       for_each_fe_entry(blk,
                         [&](unsigned int li, unsigned int c, const dealii::Point<2> &x)
                         {
-                          if (found < 0 && c == comp && std::abs(x[1] - y) < 1e-3 * row)
-                            found = static_cast<int>(li);
+                          if (c == comp && std::abs(x[1] - y) < 1e-3 * row && x[0] < x_found)
+                            found = static_cast<int>(li), x_found = x[0];
                         });
-      if (found < 0)
+      const double x_min = dealii::Utilities::MPI::min(x_found, blk.communicator());
+      if (!(x_min < std::numeric_limits<double>::infinity()))
         throw std::logic_error(std::string("CoupledSlide: no FE node on ") + what);
-      return static_cast<unsigned int>(found);
+      return x_found == x_min ? found : -1;
     };
     base_entry_ = entry_at(*lower.fe, 0, ml.y0, "the lower block's bottom");
     top_entry_ = entry_at(*upper.fe, 1, mu.y0 + mu.height, "the upper block's top");
@@ -187,10 +191,20 @@ namespace coupling
     time_dem += seconds(t2, t3);
   }
 
-  double CoupledSlide::base_displacement() const
+  namespace
   {
-    return lower.fe->displacement().local_element(base_entry_);
-  }
+    /// The value of one FE entry, read on the rank that owns it (entry >= 0
+    /// there, -1 elsewhere) and the same on every rank (collective).
+    double owned_value(const fem::Block &b, int entry)
+    {
+      const double v = entry >= 0 ? b.displacement().local_element(static_cast<unsigned int>(entry)) : 0.0;
+      return dealii::Utilities::MPI::n_mpi_processes(b.communicator()) > 1
+                 ? dealii::Utilities::MPI::sum(v, b.communicator())
+                 : v;
+    }
+  } // namespace
+
+  double CoupledSlide::base_displacement() const { return owned_value(*lower.fe, base_entry_); }
 
   std::string CoupledSlide::near_overlap(std::size_t k) const
   {
@@ -215,7 +229,7 @@ namespace coupling
 
   double CoupledSlide::top_approach() const
   {
-    return -upper.fe->displacement().local_element(top_entry_);
+    return -owned_value(*upper.fe, top_entry_);
   }
 
   void CoupledSlide::platen_forces(double &fn, double &ft) const

@@ -23,7 +23,8 @@
 //
 // One coupled step (step()): both FE trial steps, the pads moved with the FE, the
 // DEM trial step, then each band's multipliers and velocity corrections. The FE
-// uses the DEM's time step. Serial (Handshake).
+// uses the DEM's time step. MPI: the FE blocks are distributed, the DEM is
+// replicated on every rank (Handshake).
 #pragma once
 
 #include "coupling/handshake.h"
@@ -38,10 +39,11 @@ namespace coupling
   class CoupledSlide : public dem::SlideCoupling
   {
   public:
-    /// Throws std::invalid_argument naming the parameter on bad input.
+    /// Throws std::invalid_argument naming the parameter on bad input. comm: the
+    /// FE blocks' ranks (every rank builds and steps the same DEM).
     CoupledSlide(const dem::Material &mat, const dem::DEMParameters &dem,
                  const dem::SlideSceneParameters &scene, const dem::SlideRunParameters &run,
-                 const CoupledSlideParameters &cp);
+                 const CoupledSlideParameters &cp, MPI_Comm comm = MPI_COMM_WORLD);
 
     dem::SlideRun &run() { return *run_; }
     const dem::SlideRun &run() const { return *run_; }
@@ -97,7 +99,9 @@ namespace coupling
   private:
     CoupledSlideParameters cp_;
     std::unique_ptr<dem::SlideRun> run_;
-    unsigned int base_entry_ = 0; ///< an FE x entry on the lower block's bottom
-    unsigned int top_entry_ = 0;  ///< an FE y entry on the upper block's top
+    /// the FE x entry of the lower block's bottom-left node and the y entry of the
+    /// upper block's top-left node, on the rank that owns them (-1 elsewhere)
+    int base_entry_ = -1;
+    int top_entry_ = -1;
   };
 } // namespace coupling

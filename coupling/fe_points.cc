@@ -125,7 +125,7 @@ namespace coupling
     out.compress(VectorOperation::add);
   }
 
-  void FEPoints::shape_data(std::vector<PointShape> &out) const
+  void FEPoints::shape_data(std::vector<PointShape> &out, bool masters) const
   {
     const auto &fe = block_.dof_handler().get_fe();
     if (fe.n_components() != 2 || fe.dofs_per_cell != 8)
@@ -141,6 +141,9 @@ namespace coupling
           {
             const CellIt cell = dof_cell(block_, cd.cells[c]);
             cell->get_dof_indices(g);
+            if (masters)
+              for (auto &gi : g)
+                gi = block_.global_master(gi);
             const unsigned int first = cd.reference_point_ptrs[c];
             const unsigned int n = cd.reference_point_ptrs[c + 1] - first;
             const std::vector<Point<2>> ref(cd.reference_point_values.begin() + first,

@@ -57,7 +57,9 @@ namespace coupling
     /// edge or vertex lies in several cells; it takes the one with the lowest
     /// centre (then the leftmost), a choice that does not depend on the
     /// partition: N is the same in all of them, grad N is that cell's.
-    void shape_data(std::vector<PointShape> &out) const;
+    /// masters: give the periodic masters' dofs instead of the cell's own (mapped
+    /// on the cell's rank, where the constraints are known).
+    void shape_data(std::vector<PointShape> &out, bool masters = false) const;
 
   private:
     const fem::Block &block_;

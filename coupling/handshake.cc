@@ -10,19 +10,19 @@ namespace coupling
 {
   namespace
   {
-    /// The nodes of the FE cell a point lies in: the local x and y entries
+    /// The nodes of the FE cell a point lies in: the global x and y dofs
     /// (periodic masters), N and its gradient there. skip_zero: leave out nodes
     /// with N = 0 (a point on a face: the nodes across it).
     struct Located
     {
       int n = 0;
-      unsigned int ex[4], ey[4];
+      dealii::types::global_dof_index ex[4], ey[4];
       double phi[4], gx[4], gy[4];
     };
 
     /// Locates points (DEM reference positions, wrapped into the periodic
     /// block) through RemotePointEvaluation (FEPoints::shape_data): the cell
-    /// may be on any rank. The global dofs are mapped to this rank's entries.
+    /// may be on any rank, which also maps its dofs to their periodic masters.
     std::vector<Located> locate(const fem::Block &fe, const dem::Box &box,
                                 const std::vector<dealii::Point<2>> &at, bool skip_zero,
                                 const char *what)
@@ -34,8 +34,7 @@ namespace coupling
       FEPoints fp(fe);
       fp.reinit(pts, what);
       std::vector<PointShape> shapes;
-      fp.shape_data(shapes);
-      const auto &part = *fe.velocity().get_partitioner();
+      fp.shape_data(shapes, true);
       std::vector<Located> out(shapes.size());
       for (std::size_t k = 0; k < shapes.size(); ++k)
       {
@@ -45,19 +44,14 @@ namespace coupling
         {
           if (skip_zero && std::abs(ps.phi[i]) < 1e-12)
             continue;
-          auto here = [&](dealii::types::global_dof_index g)
-          { return part.in_local_range(g) || part.is_ghost_entry(g); };
-          if (!here(ps.dof_x[i]) || !here(ps.dof_y[i]))
-            throw std::logic_error("coupling::Handshake: an overlap FE node is not on this "
-                                   "rank (the multipliers are not distributed yet)");
-          l.ex[l.n] = fe.master_of(part.global_to_local(ps.dof_x[i]));
-          l.ey[l.n] = fe.master_of(part.global_to_local(ps.dof_y[i]));
+          l.ex[l.n] = ps.dof_x[i], l.ey[l.n] = ps.dof_y[i];
           l.phi[l.n] = ps.phi[i], l.gx[l.n] = ps.gx[i], l.gy[l.n] = ps.gy[i];
           ++l.n;
         }
       }
       return out;
     }
+
   } // namespace
 
   std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
@@ -115,11 +109,35 @@ namespace coupling
       , s_(s)
       , w_(w)
       , pad_group_(pad_group)
+      , comm_(fe.communicator())
+      , parallel_(dealii::Utilities::MPI::n_mpi_processes(fe.communicator()) > 1)
   {
-    if (dealii::Utilities::MPI::n_mpi_processes(fe.communicator()) != 1)
-      throw std::invalid_argument("coupling::Handshake: the coupled model runs on one MPI rank "
-                                  "for now (the DEM is not distributed)");
-    std::map<unsigned int, int> node_of; // master x entry -> node
+    if (parallel_)
+    {
+      // the DEM is replicated: every rank must hold the same system (the same
+      // elements at the same places), or the ranks would solve different
+      // multiplier systems
+      double sig[3] = {static_cast<double>(s.e.size()), 0.0, 0.0};
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+        sig[1] += s.e.x[k] * static_cast<double>(k % 7 + 1), sig[2] += s.e.y[k] * static_cast<double>(k % 5 + 1);
+      double lo[3], hi[3];
+      MPI_Allreduce(sig, lo, 3, MPI_DOUBLE, MPI_MIN, comm_);
+      MPI_Allreduce(sig, hi, 3, MPI_DOUBLE, MPI_MAX, comm_);
+      for (int i = 0; i < 3; ++i)
+        if (lo[i] != hi[i])
+          throw std::invalid_argument("coupling::Handshake: the DEM differs between the MPI ranks "
+                                      "(it is replicated: every rank must build the same system)");
+    }
+    const auto &part = *fe.velocity().get_partitioner();
+    auto new_node = [&](dealii::types::global_dof_index gx, dealii::types::global_dof_index gy)
+    {
+      Node nd{};
+      nd.dof[0] = gx, nd.dof[1] = gy;
+      for (int c = 0; c < 2; ++c)
+        nd.local[c] = part.in_local_range(nd.dof[c]) ? static_cast<int>(part.global_to_local(nd.dof[c])) : -1;
+      return nd;
+    };
+    std::map<dealii::types::global_dof_index, int> node_of; // master x dof -> node
     // constraint quadrature: an element's area times the share of its row cell
     // inside the band (1/2 for the rows on the band's ends), so that the sum over
     // the band's elements integrates bilinear FE functions over the band exactly
@@ -155,15 +173,8 @@ namespace coupling
         auto it = node_of.find(l.ex[a]);
         if (it == node_of.end())
         {
-          // FE masses are per unit thickness, the DEM's for the thickness d
-          const double m = fe.lumped_mass().local_element(l.ex[a]) * s.prm.element_size;
-          if (!(m > 0))
-            throw std::logic_error("coupling::Handshake: an overlap FE node without mass");
-          if (fe.is_prescribed(l.ex[a]) || fe.is_prescribed(l.ey[a]))
-            throw std::invalid_argument("coupling::Handshake: a prescribed FE node lies in the "
-                                        "overlap band");
           it = node_of.emplace(l.ex[a], static_cast<int>(nodes_.size())).first;
-          nodes_.push_back(Node{{l.ex[a], l.ey[a]}, 1.0 / m});
+          nodes_.push_back(new_node(l.ex[a], l.ey[a]));
         }
         b.node[a] = it->second;
         b.phi[a] = l.phi[a];
@@ -172,11 +183,20 @@ namespace coupling
     }
     if (band_.empty())
       throw std::invalid_argument("coupling::Handshake: no DEM element in the overlap band");
+    complete_nodes(nodes_);
+    for (const Node &nd : nodes_)
+    {
+      if (!(nd.mass > 0))
+        throw std::logic_error("coupling::Handshake: an overlap FE node without mass");
+      if (nd.prescribed[0] || nd.prescribed[1])
+        throw std::invalid_argument("coupling::Handshake: a prescribed FE node lies in the "
+                                    "overlap band");
+    }
     // pads: shape functions and their gradients at the reference positions
     if (pad_group >= 0)
     {
       const auto &grp = s.groups.at(static_cast<std::size_t>(pad_group));
-      std::map<unsigned int, int> pnode_of;
+      std::map<dealii::types::global_dof_index, int> pnode_of;
       std::vector<dealii::Point<2>> pad_at;
       for (std::size_t k : grp.members)
         pad_at.emplace_back(s.e.x[k], s.e.y[k]);
@@ -193,13 +213,16 @@ namespace coupling
           if (it == pnode_of.end())
           {
             it = pnode_of.emplace(l.ex[a], static_cast<int>(pad_nodes_.size())).first;
-            pad_nodes_.push_back(Node{{l.ex[a], l.ey[a]}, 0.0});
+            pad_nodes_.push_back(new_node(l.ex[a], l.ey[a]));
+            const auto bn = node_of.find(l.ex[a]);
+            pad_band_node_.push_back(bn == node_of.end() ? -1 : bn->second);
           }
           pd.node[a] = it->second;
           pd.phi[a] = l.phi[a], pd.gx[a] = l.gx[a], pd.gy[a] = l.gy[a];
         }
         pads_.push_back(pd);
       }
+      complete_nodes(pad_nodes_);
       pad_fx_.assign(pads_.size(), 0.0);
       pad_fy_.assign(pads_.size(), 0.0);
       pad_force_.assign(2 * pad_nodes_.size(), 0.0);
@@ -249,6 +272,34 @@ namespace coupling
     gather_pad_forces(false); // of the forces s.setup() computed: the first step's first kick
   }
 
+  template <typename Value>
+  void Handshake::gather(const std::vector<Node> &nodes, Value &&value, std::vector<double> &out) const
+  {
+    out.resize(2 * nodes.size());
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      for (int c = 0; c < 2; ++c)
+        out[2 * n + static_cast<std::size_t>(c)] =
+            nodes[n].local[c] >= 0 ? value(static_cast<unsigned int>(nodes[n].local[c])) : 0.0;
+    // each dof has one owner: the sum is its value, exactly
+    if (parallel_ && !out.empty())
+      MPI_Allreduce(MPI_IN_PLACE, out.data(), static_cast<int>(out.size()), MPI_DOUBLE, MPI_SUM, comm_);
+  }
+
+  void Handshake::complete_nodes(std::vector<Node> &nodes) const
+  {
+    // FE masses are per unit thickness, the DEM's for the thickness d
+    const fem::Vec &m = fe_.lumped_mass();
+    std::vector<double> mass, fixed;
+    gather(nodes, [&](unsigned int i) { return m.local_element(i); }, mass);
+    gather(nodes, [&](unsigned int i) { return fe_.is_prescribed(i) ? 1.0 : 0.0; }, fixed);
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+    {
+      nodes[n].mass = mass[2 * n] * s_.prm.element_size;
+      nodes[n].inv_mass = 1.0 / nodes[n].mass;
+      nodes[n].prescribed[0] = fixed[2 * n] != 0.0, nodes[n].prescribed[1] = fixed[2 * n + 1] != 0.0;
+    }
+  }
+
   void Handshake::forces_changed() { gather_pad_forces(false); }
 
   void Handshake::gather_pad_forces(bool book_work)
@@ -279,15 +330,21 @@ namespace coupling
   template <typename Add>
   void Handshake::add_pad_accelerations(double scale, Add &&add) const
   {
-    const fem::Vec &m = fe_.lumped_mass();
-    const double t = s_.prm.element_size; // FE masses per unit thickness
     for (std::size_t n = 0; n < pad_nodes_.size(); ++n)
       for (int c = 0; c < 2; ++c)
-      {
-        const unsigned int i = pad_nodes_[n].dof[c];
-        if (!fe_.is_prescribed(i)) // a prescribed FE node keeps its velocity
-          add(i, scale * pad_force_[2 * n + static_cast<std::size_t>(c)] / (m.local_element(i) * t));
-      }
+        if (!pad_nodes_[n].prescribed[c]) // a prescribed FE node keeps its velocity
+          add(n, c, scale * pad_force_[2 * n + static_cast<std::size_t>(c)] / pad_nodes_[n].mass);
+  }
+
+  void Handshake::add_pad_accelerations_at_band(double scale, std::vector<double> &out) const
+  {
+    add_pad_accelerations(scale,
+                          [&](std::size_t n, int c, double dv)
+                          {
+                            if (pad_band_node_[n] >= 0)
+                              out[2 * static_cast<std::size_t>(pad_band_node_[n]) +
+                                  static_cast<std::size_t>(c)] += dv;
+                          });
   }
 
   void Handshake::kick_pad_reactions()
@@ -295,7 +352,12 @@ namespace coupling
     if (pads_.empty())
       return;
     fem::Vec &v = fe_.velocity();
-    add_pad_accelerations(0.5 * s_.dt(), [&](unsigned int i, double dv) { v.local_element(i) += dv; });
+    add_pad_accelerations(0.5 * s_.dt(),
+                          [&](std::size_t n, int c, double dv)
+                          {
+                            if (pad_nodes_[n].local[c] >= 0) // this rank's nodes
+                              v.local_element(static_cast<unsigned int>(pad_nodes_[n].local[c])) += dv;
+                          });
     fe_.velocity_changed();
   }
 
@@ -303,12 +365,13 @@ namespace coupling
                              int c, Eigen::VectorXd &g) const
   {
     g.setZero(static_cast<int>(nodes_.size()));
+    const std::size_t cc = static_cast<std::size_t>(c);
     for (std::size_t i = 0; i < band_.size(); ++i)
     {
       const BandElement &b = band_[i];
       double vf = 0;
       for (int a = 0; a < 4; ++a)
-        vf += b.phi[a] * vfe[nodes_[b.node[a]].dof[c]];
+        vf += b.phi[a] * vfe[2 * static_cast<std::size_t>(b.node[a]) + cc];
       const double mis = b.q * (vf - vdem[i]);
       for (int a = 0; a < 4; ++a)
         g[b.node[a]] += b.phi[a] * mis;
@@ -319,16 +382,18 @@ namespace coupling
                                          std::vector<double> &vdy) const
   {
     const fem::Vec &v = fe_.velocity();
-    const unsigned int nl = v.locally_owned_size();
-    vfe.resize(nl);
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     const fem::Vec &f = fe_.net_force();
     const fem::Vec &m = fe_.lumped_mass();
-    for (unsigned int i = 0; i < nl; ++i)
-      vfe[i] = v.local_element(i) +
-               (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
+    gather(nodes_,
+           [&](unsigned int i)
+           {
+             return v.local_element(i) +
+                    (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
+           },
+           vfe);
     if (h > 0)
-      add_pad_accelerations(h, [&](unsigned int i, double dv) { vfe[i] += dv; });
+      add_pad_accelerations_at_band(h, vfe);
     // the band's elements only (indexed as band_)
     vdx.resize(band_.size());
     vdy.resize(band_.size());
@@ -382,10 +447,12 @@ namespace coupling
         lam_ = g_.cwiseProduct(inv_lumped_);
       else
         lam_ = solver_->solve(g_);
-      // B^T l onto the FE nodes, C^T l onto the DEM elements
+      // B^T l onto the FE nodes (this rank's), C^T l onto the DEM elements (all:
+      // the DEM is replicated)
       transpose(lam_, bt_, [&](std::size_t k, double ct) { vd[k] -= s_.e.inv_mass[k] * ct; });
       for (std::size_t n = 0; n < nodes_.size(); ++n)
-        v.local_element(nodes_[n].dof[c]) += nodes_[n].inv_mass * bt_[n];
+        if (nodes_[n].local[c] >= 0)
+          v.local_element(static_cast<unsigned int>(nodes_[n].local[c])) += nodes_[n].inv_mass * bt_[n];
     }
     fe_.velocity_changed();
     return gmax;
@@ -404,7 +471,10 @@ namespace coupling
       const std::size_t k = b.k;
       double ux = 0, uy = 0;
       for (int a = 0; a < 4; ++a)
-        ux += b.phi[a] * vfe[nodes_[b.node[a]].dof[0]], uy += b.phi[a] * vfe[nodes_[b.node[a]].dof[1]];
+      {
+        const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
+        ux += b.phi[a] * vfe[nn], uy += b.phi[a] * vfe[nn + 1];
+      }
       const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
       const double dx = -f * (vdx[i] - ux), dy = -f * (vdy[i] - uy);
       const double m = s_.e.mass[k];
@@ -417,22 +487,22 @@ namespace coupling
       for (int a = 0; a < 4; ++a)
       {
         const Node &nd = nodes_[b.node[a]];
-        const double sx = -b.phi[a] * m * dx * nd.inv_mass, sy = -b.phi[a] * m * dy * nd.inv_mass;
-        fe_dv_[nd.dof[0]] += sx, fe_dv_[nd.dof[1]] += sy;
+        const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
+        fe_dv_[nn] += -b.phi[a] * m * dx * nd.inv_mass;
+        fe_dv_[nn + 1] += -b.phi[a] * m * dy * nd.inv_mass;
       }
     }
-    // apply the FE share to the constrained copies and to the FE velocities
+    // apply the FE share to the constrained copies and to this rank's FE velocities
     fem::Vec &v = fe_.velocity();
-    const fem::Vec &mass = fe_.lumped_mass();
-    const double t = s_.prm.element_size; // FE masses per unit thickness
     for (std::size_t i = 0; i < fe_dv_.size(); ++i)
       if (fe_dv_[i] != 0.0)
       {
-        const double m = mass.local_element(static_cast<unsigned int>(i)) * t;
+        const Node &nd = nodes_[i / 2];
         const double v0 = vfe[i], v1 = v0 + fe_dv_[i];
-        damping_work_ -= 0.5 * m * (v1 * v1 - v0 * v0); // the FE's gain
+        damping_work_ -= 0.5 * nd.mass * (v1 * v1 - v0 * v0); // the FE's gain
         vfe[i] = v1;
-        v.local_element(static_cast<unsigned int>(i)) += fe_dv_[i];
+        if (nd.local[i % 2] >= 0)
+          v.local_element(static_cast<unsigned int>(nd.local[i % 2])) += fe_dv_[i];
         fe_dv_[i] = 0.0;
       }
   }
@@ -442,12 +512,12 @@ namespace coupling
   {
     const fem::Vec &f = fe_.net_force();
     const fem::Vec &m = fe_.lumped_mass();
-    const unsigned int nl = f.locally_owned_size();
-    std::vector<double> afe(nl, 0.0);
-    for (unsigned int i = 0; i < nl; ++i)
-      afe[i] = m.local_element(i) > 0 ? f.local_element(i) / m.local_element(i) : 0.0;
-    add_pad_accelerations(1.0, [&](unsigned int i, double da) { afe[i] += da; });
-    out_fe.assign(nl, 0.0);
+    std::vector<double> afe;
+    gather(nodes_,
+           [&](unsigned int i) { return m.local_element(i) > 0 ? f.local_element(i) / m.local_element(i) : 0.0; },
+           afe);
+    add_pad_accelerations_at_band(1.0, afe);
+    out_fe.assign(f.locally_owned_size(), 0.0);
     out_dem_x.assign(s_.e.size(), 0.0);
     out_dem_y.assign(s_.e.size(), 0.0);
     for (int c = 0; c < 2; ++c)
@@ -464,7 +534,8 @@ namespace coupling
       transpose(lam, bt, [&](std::size_t k, double ct) { od[k] -= ct; });
       // FE forces per unit thickness (N/m), the DEM's for the thickness d (N)
       for (std::size_t n = 0; n < nodes_.size(); ++n)
-        out_fe[nodes_[n].dof[c]] += bt[n] / s_.prm.element_size;
+        if (nodes_[n].local[c] >= 0)
+          out_fe[static_cast<std::size_t>(nodes_[n].local[c])] += bt[n] / s_.prm.element_size;
     }
   }
 
@@ -482,7 +553,8 @@ namespace coupling
     for (const auto &b : band_)
       for (int a = 0; a < 4; ++a)
         for (int comp = 0; comp < 2; ++comp)
-          c[nodes_[b.node[a]].dof[comp]] += b.q * b.phi[a];
+          if (nodes_[b.node[a]].local[comp] >= 0)
+            c[static_cast<std::size_t>(nodes_[b.node[a]].local[comp])] += b.q * b.phi[a];
     return c;
   }
 
@@ -490,9 +562,19 @@ namespace coupling
   {
     std::vector<double> vfe, vdx, vdy;
     constrained_velocities(vfe, vdx, vdy);
+    // the scale: the largest constrained FE velocity anywhere in the block (its
+    // owned entries, the pads' nodes with their reactions' share)
+    const fem::Vec &v = fe_.velocity();
+    const fem::Vec &f = fe_.net_force();
+    const fem::Vec &m = fe_.lumped_mass();
+    const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     double vmax = 0;
+    for (unsigned int i = 0; i < v.locally_owned_size(); ++i)
+      vmax = std::max(vmax, std::abs(v.local_element(i) +
+                                     (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0)));
     for (double x : vfe)
       vmax = std::max(vmax, std::abs(x));
+    vmax = dealii::Utilities::MPI::max(vmax, comm_);
     double gmax = 0, qmax = 0;
     for (const auto &b : band_)
       qmax = std::max(qmax, b.q);
@@ -512,6 +594,7 @@ namespace coupling
     if (pads_.empty())
       return;
     const fem::Vec &u = fe_.displacement();
+    gather(pad_nodes_, [&](unsigned int i) { return u.local_element(i); }, pu_);
     auto &gr = s_.groups[static_cast<std::size_t>(pad_group_)];
     const double dt = s_.dt();
     for (std::size_t m = 0; m < pads_.size(); ++m)
@@ -520,8 +603,8 @@ namespace coupling
       double ux = 0, uy = 0, rot = 0;
       for (int a = 0; a < 4; ++a)
       {
-        const double nx = u.local_element(pad_nodes_[pd.node[a]].dof[0]);
-        const double ny = u.local_element(pad_nodes_[pd.node[a]].dof[1]);
+        const std::size_t nn = 2 * static_cast<std::size_t>(pd.node[a]);
+        const double nx = pu_[nn], ny = pu_[nn + 1];
         ux += pd.phi[a] * nx, uy += pd.phi[a] * ny;
         rot += 0.5 * (pd.gx[a] * ny - pd.gy[a] * nx);
       }
@@ -555,6 +638,8 @@ namespace coupling
     r(nb), r(np);
     if (nb != band_.size() || np != pads_.size())
       throw std::runtime_error("the checkpoint's overlap band has other elements");
+    // fe_dv_ is scratch (zero between steps); older checkpoints hold it per FE entry
     r(pad_force_), r(pad_fx_), r(pad_fy_), r(pad_work_), r(pad_step_), r(damping_work_), r(fe_dv_);
+    fe_dv_.assign(2 * nodes_.size(), 0.0);
   }
 } // namespace coupling

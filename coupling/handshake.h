@@ -30,11 +30,16 @@
 // must be elastic: apply_dem_weights marks the band's elements (and pads)
 // elastic and no_fracture (welding needs contacts, which the band has none of).
 //
-// Serial for now: the FE block on one rank (the DEM is not distributed yet, and
-// the multiplier matrix is built from this rank's FE entries); the constructor
-// refuses more ranks. The point location (band elements, pads) already goes
-// through RemotePointEvaluation (FEPoints::shape_data), which finds cells on
-// any rank.
+// MPI: the FE block may be distributed over any number of ranks; the DEM is
+// replicated (every rank holds and steps the same system; the constructor
+// checks that it is the same). The overlap nodes are named by their global
+// (periodic master) dofs, found through RemotePointEvaluation
+// (FEPoints::shape_data) on the cells' ranks. Each step the FE values the
+// constraint needs at the band's and the pads' nodes are summed over the ranks
+// from their owners (one MPI_Allreduce of 2 x nodes doubles), every rank solves
+// the same multiplier system, corrects the same DEM and applies the FE
+// corrections to the nodes it owns. Serial runs skip the reductions; the
+// arithmetic is the same, so a serial run is what it was before (bit for bit).
 #pragma once
 
 #include "coupling/weights.h"
@@ -96,17 +101,19 @@ namespace coupling
     double pad_work() const { return pad_work_; }
     /// Constrained accelerations of the current forces: the forces the
     /// multipliers add to f_fe and f_dem so that the accelerations satisfy the
-    /// constraint (patch test). out_fe: per FE local entry, per unit thickness
-    /// (N/m, like the block's forces); out_dem: per element (N, thickness d).
+    /// constraint (patch test). out_fe: per locally owned FE entry, per unit
+    /// thickness (N/m, like the block's forces); out_dem: per element (N,
+    /// thickness d), the same on every rank. Collective.
     void constraint_forces(std::vector<double> &out_fe, std::vector<double> &out_dem_x,
                            std::vector<double> &out_dem_y) const;
     /// max |g| / (max |q v|) of the constrained velocities (those of
-    /// at_half_step): the relative residual.
+    /// at_half_step): the relative residual. Collective.
     double residual() const;
 
     /// Constraint quadrature weight q_k of each DEM element (0 outside the band).
     std::vector<double> quadrature_weights() const;
-    /// sum_k q_k N_n(X_k) per FE local entry (the FE column sums of B; 0 off the band).
+    /// sum_k q_k N_n(X_k) per locally owned FE entry (the FE column sums of B; 0
+    /// off the band).
     std::vector<double> column_sums() const;
     std::size_t n_multipliers() const { return nodes_.size(); }
     std::size_t n_band_elements() const { return band_.size(); }
@@ -131,12 +138,12 @@ namespace coupling
     void load(dem::CheckpointReader &r);
 
   private:
-    /// g = B v_fe - C v_dem for one component (vfe: per FE local entry; vdem:
-    /// per band element, in the order of band_).
+    /// g = B v_fe - C v_dem for one component (vfe: per node and component, as
+    /// gather gives them; vdem: per band element, in the order of band_).
     void constraint(const std::vector<double> &vfe, const std::vector<double> &vdem, int c,
                     Eigen::VectorXd &g) const;
-    /// The velocities the constraint acts on (v, or v + dt/2 a): FE per local
-    /// entry, DEM per band element (only those: the band is a thin slice of the
+    /// The velocities the constraint acts on (v, or v + dt/2 a): FE per node of
+    /// nodes_ (x, y), DEM per band element (only those: the band is a thin slice of the
     /// DEM; copying all elements took the quick scene's coupling share from
     /// 10.8 % to 11.6 %, same results).
     void constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
@@ -145,10 +152,16 @@ namespace coupling
     fem::Block &fe_;
     dem::System &s_;
     OverlapWeights w_;
+    /// An FE node of the band or the pads: its x and y dofs (periodic masters),
+    /// their local entries if this rank owns them (-1 otherwise), its lumped
+    /// mass for the thickness d and whether a component is prescribed (both from
+    /// the owner, the same on every rank).
     struct Node
     {
-      unsigned int dof[2]; ///< local FE entries of the x and y components (masters)
-      double inv_mass;
+      dealii::types::global_dof_index dof[2];
+      int local[2];
+      double mass, inv_mass;
+      bool prescribed[2];
     };
     std::vector<Node> nodes_;
     struct BandElement
@@ -171,16 +184,27 @@ namespace coupling
     std::vector<Pad> pads_;
     int pad_group_ = -1;
     std::vector<Node> pad_nodes_;
+    std::vector<int> pad_band_node_; ///< per pad node: the same node in nodes_, or -1
+    MPI_Comm comm_;
+    bool parallel_ = false; ///< more than one rank: values are summed over them
+    /// out[2 n + c] = value(local entry of component c of node n) from its owner,
+    /// the same on every rank afterwards (collective)
+    template <typename Value>
+    void gather(const std::vector<Node> &nodes, Value &&value, std::vector<double> &out) const;
+    /// the masses and prescribed flags of new nodes (collective)
+    void complete_nodes(std::vector<Node> &nodes) const;
     void damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                            std::vector<double> &vdy);
-    std::vector<double> fe_dv_;
+    std::vector<double> fe_dv_; ///< per node and component (damp_fluctuations)
     /// the pads' reactions of the last DEM forces on the pads' FE nodes, x and y
     /// per entry of pad_nodes_ (N, thickness d)
     std::vector<double> pad_force_;
-    /// add(FE local entry, scale x the reaction's acceleration) for every pad node
-    /// entry that is not prescribed
+    /// add(pad node, component, scale x the reaction's acceleration) for every
+    /// pad node component that is not prescribed
     template <typename Add>
     void add_pad_accelerations(double scale, Add &&add) const;
+    /// the same onto band-node values (out as gather gives them)
+    void add_pad_accelerations_at_band(double scale, std::vector<double> &out) const;
     std::vector<double> pad_fx_, pad_fy_; ///< per pad, for the work
     double pad_work_ = 0.0;
     std::size_t pad_step_ = 0; ///< the DEM step of pad_force_
@@ -189,7 +213,7 @@ namespace coupling
     template <typename DemShare>
     void transpose(const Eigen::VectorXd &lam, std::vector<double> &bt, DemShare &&dem) const;
     // scratch of correct_velocities (kept: no allocation in the time loop)
-    std::vector<double> vfe_, vdx_, vdy_, bt_;
+    std::vector<double> vfe_, vdx_, vdy_, bt_, pu_;
     Eigen::VectorXd g_, lam_;
     double damping_work_ = 0.0;
     Eigen::SparseMatrix<double> a_;

@@ -168,6 +168,13 @@ namespace fem
           return sm.second;
       return i;
     }
+    /// The periodic master of global dof g (g itself if it is not a slave); g must
+    /// be locally relevant here (e.g. a dof of a locally owned cell).
+    types::global_dof_index global_master(types::global_dof_index g) const
+    {
+      const auto *entries = constraints_.get_constraint_entries(g);
+      return entries && entries->size() == 1 ? (*entries)[0].first : g;
+    }
     /// 1 if the local entry i is a prescribed velocity component.
     bool is_prescribed(unsigned int i) const { return prescribed_[i] != 0; }
 

@@ -71,6 +71,7 @@ add_test(NAME dt_above_bound_refused
     -DEXPECT_FAIL=ON "-DEXPECT_MSG=stability bound" -P ${SCENE}/run_app_check.cmake)
 
 # Issue 4: coupled_slide on a small scene; bad input
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
 set(SLIDE $<TARGET_FILE:coupled_slide>)
 set(SLIDE_SMALL "--set;Model/Model=pure DEM;--set;Scene/Length=60e-6;--set;Scene/Height=50e-6;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
 add_test(NAME coupled_slide_small_run
@@ -147,6 +148,10 @@ fdc_bad_slide(dt_above_bound "DEM/Time step factor" "--set;DEM/Time step factor=
 # coupled and pure DEM; another parameter or no checkpoint is refused
 add_test(NAME coupled_slide_restart_continues_exactly
   COMMAND bash ${SCENE}/restart.sh ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_restart)
+# Issue 6: coupled_slide on 2 MPI ranks follows the serial run; restart on 2 ranks
+add_test(NAME coupled_slide_two_ranks
+  COMMAND bash ${SCENE}/mpi_slide.sh ${MPIEXEC_PROGRAM} ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_mpi_slide)
+set_tests_properties(coupled_slide_two_ranks PROPERTIES ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Issue 7: the study runner runs a two-variant study, resumes, skips
 add_test(NAME study_runner_runs_and_resumes
@@ -187,11 +192,11 @@ deal_ii_setup_target(fem_tests)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 120)
 
 # Issue 5, test 5: the same problems on 2 MPI ranks and on one.
-add_executable(fem_mpi_tests fem/fem_main.cc fem/test_mpi.cc coupling/test_fe_points.cc)
+add_executable(fem_mpi_tests fem/fem_main.cc fem/test_mpi.cc coupling/test_fe_points.cc
+  coupling/test_handshake_mpi.cc)
 target_link_libraries(fem_mpi_tests coupling fem dem GTest::gtest)
 target_include_directories(fem_mpi_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit ${CMAKE_SOURCE_DIR}/tests/fem)
 deal_ii_setup_target(fem_mpi_tests)
-find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
 add_test(NAME fem_mpi_two_ranks
   COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:fem_mpi_tests>)
 set_tests_properties(fem_mpi_two_ranks PROPERTIES ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")

@@ -206,7 +206,9 @@ TEST(FEPoints, ShapeDataReproducesLinearFieldsFromAnyRank)
   EXPECT_GT(edge_points, 20u);
   EXPECT_EQ(lowest, edge_points);
   if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+  {
     EXPECT_GT(off_rank, 0u); // the test crossed ranks
+  }
 
   // a point outside the mesh: an error on every rank (collective), naming it
   std::vector<dealii::Point<2>> out{dealii::Point<2>(0.5 * mp.length, 2 * mp.height)};
