@@ -410,7 +410,10 @@ int main(int argc, char **argv)
       dealii::TimerOutput::Scope t(timer, "checkpoints");
       std::ifstream f(ck_path, std::ios::binary);
       if (any_rank(!f))
-        throw std::invalid_argument("--restart: no checkpoint " + ck_path +
+        throw std::invalid_argument("--restart: no checkpoint " +
+                                    (ranks > 1 ? out.directory + "/checkpoint.bin* (one per rank, " +
+                                                     std::to_string(ranks) + " ranks)"
+                                               : ck_path) +
                                     " (Output/Checkpoint interval or Run/Wall time limit "
                                     "write one; Output/Directory must be the run's)");
       const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -1,5 +1,7 @@
 #include "apps/common/cli.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <deal.II/base/exceptions.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -211,6 +213,14 @@ namespace app
     Print print = Print::none;
     std::vector<std::string> overrides;
     std::string file;
+    // under mpirun every rank parses the same input and meets the same errors:
+    // rank 0 reports them (and prints what the apps print through the streams)
+    if (dealii::Utilities::MPI::job_supports_mpi() &&
+        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    {
+      std::cout.rdbuf(nullptr);
+      std::cerr.rdbuf(nullptr);
+    }
 
     for (int i = 1; i < argc; ++i)
     {
