@@ -124,11 +124,12 @@ int main(int argc, char **argv)
     const dem::DEMParameters dem_prm = app::parse_dem(prm);
     const WaveList list = parse_waves(prm);
     const app::OutputParameters out = app::parse_output(prm);
-    if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      throw std::invalid_argument(
-          "wave_test runs on one MPI rank: its reflection measures pair the coupled block's FE "
-          "nodes with those of a reference block, which a partition would put on other ranks "
-          "(the handshake itself runs on any number: coupled_slide under mpirun)");
+    // MPI (mpirun -np N wave_test ...): the coupled column's FE block is
+    // distributed, its DEM and the reference models are on every rank; rank 0
+    // prints and writes the files
+    const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+    if (!root && !std::freopen("/dev/null", "w", stdout))
+      throw std::runtime_error("cannot silence the standard output of an MPI rank");
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = list.waves.size() * list.directions.size() * list.angles.size() *
                           list.lambdas.size();
@@ -195,6 +196,8 @@ int main(int argc, char **argv)
         }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!root)
+      return 0;
     dem::make_directories(out.directory);
     dem::write_file_atomic(out.directory + "/waves.csv", csv.str());
     dem::JsonObject j;

@@ -147,6 +147,22 @@ namespace coupling
                                   a[2] += mm * u.local_element(li);
                                   a[3] += mm * v.local_element(li);
                                 });
+        // the FE block is distributed: merge the ranks' rows (each entry counted
+        // once, on its owner)
+        if (dealii::Utilities::MPI::n_mpi_processes(c.comm) > 1)
+        {
+          std::vector<double> mine;
+          for (const auto &[key, a] : acc)
+            mine.insert(mine.end(), {static_cast<double>(key), a[0], a[1], a[2], a[3]});
+          acc.clear();
+          for (const auto &theirs : dealii::Utilities::MPI::all_gather(c.comm, mine))
+            for (std::size_t i = 0; i + 5 <= theirs.size(); i += 5)
+            {
+              auto &a = acc[std::lround(theirs[i])];
+              a[0] = theirs[i + 1];
+              a[1] += theirs[i + 2], a[2] += theirs[i + 3], a[3] += theirs[i + 4];
+            }
+        }
       }
       std::vector<std::array<double, 4>> rows;
       for (auto &[key, a] : acc)
@@ -218,7 +234,9 @@ namespace coupling
       fem::FEMParameters fp;
       fp.plane_state = c.ps;
       fp.time_step = c.dem.dt();
-      rfe = std::make_unique<fem::Block>(MPI_COMM_WORLD, c.mat, fp, mp);
+      // on every rank whole (MPI_COMM_SELF): its entries pair with the coupled
+      // block's owned entries on any partition
+      rfe = std::make_unique<fem::Block>(MPI_COMM_SELF, c.mat, fp, mp);
       rfe->set_initial(ufield, vfield);
       rfe->initialize();
     }
@@ -275,6 +293,8 @@ namespace coupling
           kd += 0.5 * m.local_element(li) * dv * dv * c.d;
           kr += 0.5 * m.local_element(li) * vr.local_element(lr) * vr.local_element(lr) * c.d;
         }
+        if (dealii::Utilities::MPI::n_mpi_processes(c.comm) > 1)
+          kd = dealii::Utilities::MPI::sum(kd, c.comm), kr = dealii::Utilities::MPI::sum(kr, c.comm);
       }
       ref_side = 2 * kr, diff = 2 * kd;
     };

@@ -152,6 +152,9 @@ add_test(NAME coupled_slide_restart_continues_exactly
 add_test(NAME coupled_slide_two_ranks
   COMMAND bash ${SCENE}/mpi_slide.sh ${MPIEXEC_PROGRAM} ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_mpi_slide)
 set_tests_properties(coupled_slide_two_ranks PROPERTIES ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+add_test(NAME wave_test_two_ranks
+  COMMAND bash ${SCENE}/mpi_waves.sh ${MPIEXEC_PROGRAM} $<TARGET_FILE:wave_test> ${CMAKE_SOURCE_DIR}/parameters/wave_normal.prm ${CMAKE_CURRENT_BINARY_DIR}/out_mpi_waves)
+set_tests_properties(wave_test_two_ranks PROPERTIES ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Issue 7: the study runner runs a two-variant study, resumes, skips
 add_test(NAME study_runner_runs_and_resumes

@@ -21,17 +21,8 @@ two=("$mpirun" --allow-run-as-root --oversubscribe -np 2)
 "${two[@]}" "$app" "$prm" "${small[@]}" --set "Output/Directory=$out/two" > "$out/two.log"
 grep -q "on 2 MPI ranks" "$out/two.log" || { echo "the 2-rank run does not say it runs on 2 ranks"; exit 1; }
 [ "$(grep -c 'coupled_slide: Model' "$out/two.log")" -eq 1 ] || { echo "more than one rank printed"; exit 1; }
-awk -F, -v tol=1e-7 '
-  FNR == 1 { next }
-  NR == FNR { for (i = 1; i <= NF; ++i) { a[FNR, i] = $i; v = ($i < 0 ? -$i : $i) + 0; if (v > m[i]) m[i] = v }
-              n = FNR; next }
-  { rows++
-    for (i = 1; i <= NF; ++i) {
-      d = a[FNR, i] - $i; if (d < 0) d = -d
-      r = (m[i] > 0 ? d / m[i] : d); if (r > worst) { worst = r; col = i; row = FNR }
-    } }
-  END { printf "2 ranks against 1: %d rows, largest difference %.3g of its column'"'"'s largest value (column %d, row %d)\n", rows, worst, col, row
-        if (rows != n - 1 || worst > tol) exit 1 }' "$out/serial/timeseries.csv" "$out/two/timeseries.csv"
+echo -n "2 ranks against 1: "
+bash "$(dirname "$0")/csv_close.sh" "$out/serial/timeseries.csv" "$out/two/timeseries.csv" 1e-7
 set +e
 "${two[@]}" "$app" "$prm" "${small[@]}" --set "Run/Wall time limit=0.5" --set "Output/Directory=$out/cut" > "$out/cut.log"
 rc=$?
