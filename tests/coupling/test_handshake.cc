@@ -154,16 +154,8 @@ namespace
     test::Column c;
     c.mat.plasticity = false;
     c.shape = shape;
-    const double top = c.y_a() + c.dem_rows * c.row();
-    const double a = amplitude; // m/s: strains ~ a / c_p ~ 5e-6 at 0.02
-    c.build({},
-            [&](const dealii::Point<2> &p)
-            {
-              dealii::Tensor<1, 2> v;
-              v[0] = a * std::sin(M_PI * p[1] / top) * std::cos(2 * M_PI * p[0] / c.length());
-              v[1] = a * std::sin(0.5 * M_PI * p[1] / top);
-              return v;
-            });
+    // m/s: strains ~ a / c_p ~ 5e-6 at 0.02
+    c.build({}, test::vibration_velocity(c, amplitude));
     c.hs->at_half_step = half_step;
     c.hs->fine_damping = fine_damping;
     c.hs->lumped = lumped;

@@ -32,20 +32,11 @@ namespace
     test::Column c;
     c.comm = comm;
     c.mat.plasticity = false;
-    const double top = c.y_a() + c.dem_rows * c.row();
-    // m/s: strains ~ a / c_p ~ 5e-4, elastic. Not the 0.02 m/s of
+    // 2 m/s: strains ~ a / c_p ~ 5e-4, elastic. Not the 0.02 m/s of
     // Handshake.ConstraintMomentumAndEnergyOfACoupledVibration: the rounding of
     // positions, the same in absolute terms at any amplitude, is then 100 times
     // larger against the motion (below)
-    const double a = 2.0;
-    c.build({},
-            [&](const dealii::Point<2> &p)
-            {
-              dealii::Tensor<1, 2> v;
-              v[0] = a * std::sin(M_PI * p[1] / top) * std::cos(2 * M_PI * p[0] / c.length());
-              v[1] = a * std::sin(0.5 * M_PI * p[1] / top);
-              return v;
-            });
+    c.build({}, test::vibration_velocity(c, 2.0));
     c.hs->fine_damping = 1e9;
     c.hs->correct_velocities();
     const std::vector<double> x0 = c.dem.e.x, y0 = c.dem.e.y;
