@@ -214,13 +214,35 @@ namespace app
     std::vector<std::string> overrides;
     std::string file;
     // under mpirun every rank parses the same input and meets the same errors:
-    // rank 0 reports them (and prints what the apps print through the streams)
-    if (dealii::Utilities::MPI::job_supports_mpi() &&
-        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    // rank 0 reports them (and prints what the apps print through the streams).
+    // An error of the run itself may be one rank's own (a file, a step): each
+    // rank that meets one reports it, naming itself, unless it is an input error
+    // (std::invalid_argument, the same on every rank)
+    const unsigned int rank = dealii::Utilities::MPI::job_supports_mpi()
+                                  ? dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)
+                                  : 0;
+    std::streambuf *const cerr_buf = std::cerr.rdbuf();
+    if (rank != 0)
     {
       std::cout.rdbuf(nullptr);
       std::cerr.rdbuf(nullptr);
     }
+    // On more than one rank a failed run aborts the job: a rank that returned
+    // would wait in MPI_Finalize for the others, which may wait for it in the
+    // next collective (one rank's damaged checkpoint hung the restart so).
+    const bool several = dealii::Utilities::MPI::job_supports_mpi() &&
+                         dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1;
+    auto run_error = [&](const std::string &what, bool input_error)
+    {
+      if (rank == 0 || !input_error)
+      {
+        std::cerr.rdbuf(cerr_buf);
+        std::cerr << app_name << (rank != 0 ? " (MPI rank " + std::to_string(rank) + ")" : "")
+                  << ": error: " << what << std::endl;
+      }
+      if (several)
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    };
 
     for (int i = 1; i < argc; ++i)
     {
@@ -349,17 +371,22 @@ namespace app
     }
     catch (const dealii::ExceptionBase &e)
     {
-      std::cerr << app_name << ": error: " << clean_message(e) << "\n";
+      run_error(clean_message(e), false);
+      return 1;
+    }
+    catch (const std::invalid_argument &e)
+    {
+      run_error(e.what(), true);
       return 1;
     }
     catch (const std::exception &e)
     {
-      std::cerr << app_name << ": error: " << e.what() << "\n";
+      run_error(e.what(), false);
       return 1;
     }
     catch (...)
     {
-      std::cerr << app_name << ": error: unknown exception\n";
+      run_error("unknown exception", false);
       return 1;
     }
   }

@@ -8,7 +8,8 @@
 #  - stopped by a 0.5 s wall-time limit and continued with --restart on 2 ranks,
 #    it writes tables identical, byte for byte, to the 2-rank run that never
 #    stopped (each rank has its own checkpoint file);
-#  - a restart of its checkpoints on one rank is refused, naming the ranks.
+#  - a restart of its checkpoints on one rank is refused, naming the ranks;
+#  - a damaged checkpoint of one rank ends the job with that rank's error.
 #                                       mpi_slide.sh MPIRUN APP PRM OUT_DIR
 set -euo pipefail
 mpirun=$1 app=$2 prm=$3 out=$4
@@ -48,3 +49,13 @@ set -e
 [ $rc -eq 1 ] && grep -q "MPI ranks = 2" <<<"$msg" ||
   { echo "a 1-rank restart of 2-rank checkpoints was not refused as expected (exit $rc): $msg"; exit 1; }
 echo "a 1-rank restart of the 2-rank checkpoints is refused: ${msg##*error: }"
+# one rank's damaged checkpoint: that rank names it and the job ends (exit 1),
+# instead of the other rank waiting for it in the next collective
+cp -r "$out/cut" "$out/damaged"
+truncate -s 1000 "$out/damaged/checkpoint.bin.rank1"
+set +e
+msg=$(timeout 300 "${two[@]}" "$app" --restart "$prm" "${small[@]}" --set "Output/Directory=$out/damaged" 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q "(MPI rank 1): error: .*checkpoint.bin.rank1" <<<"$msg" ||
+  { echo "a damaged rank-1 checkpoint: expected that rank's error and a failed job (exit $rc): $msg"; exit 1; }
+echo "a damaged rank-1 checkpoint ends the job: $(grep -o 'coupled_slide (MPI rank 1): error: .*' <<<"$msg")"
