@@ -13,6 +13,7 @@
 #                                       mpi_slide.sh MPIRUN APP PRM OUT_DIR
 set -euo pipefail
 mpirun=$1 app=$2 prm=$3 out=$4
+source "$(dirname "$0")/stop_and_continue.sh"
 rm -rf "$out"; mkdir -p "$out"
 small=(--set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Coupling/DEM layer thickness=8e-6"
        --set "Run/Sliding distance=3e-6" --set "Output/Output interval=0.1e-6"
@@ -24,17 +25,7 @@ grep -q "on 2 MPI ranks" "$out/two.log" || { echo "the 2-rank run does not say i
 [ "$(grep -c 'coupled_slide: Model' "$out/two.log")" -eq 1 ] || { echo "more than one rank printed"; exit 1; }
 echo -n "2 ranks against 1: "
 bash "$(dirname "$0")/csv_close.sh" "$out/serial/timeseries.csv" "$out/two/timeseries.csv" 1e-7
-set +e
-"${two[@]}" "$app" "$prm" "${small[@]}" --set "Run/Wall time limit=0.5" --set "Output/Directory=$out/cut" > "$out/cut.log"
-rc=$?
-stops=0
-while [ $rc -eq 3 ] && [ $stops -lt 100 ]; do
-  stops=$((stops + 1))
-  "${two[@]}" "$app" --restart "$prm" "${small[@]}" --set "Run/Wall time limit=0.5" \
-    --set "Output/Directory=$out/cut" >> "$out/cut.log"
-  rc=$?
-done
-set -e
+stop_and_continue "$out/cut.log" "${two[@]}" "$app" -- "$prm" "${small[@]}" --set "Output/Directory=$out/cut"
 [ $rc -eq 0 ] || { echo "the continued 2-rank run failed (exit $rc)"; tail -5 "$out/cut.log"; exit 1; }
 [ $stops -ge 1 ] || { echo "the wall-time limit never stopped the 2-rank run"; exit 1; }
 [ -f "$out/cut/checkpoint.bin" ] && [ -f "$out/cut/checkpoint.bin.rank1" ] ||

@@ -7,6 +7,7 @@
 # checkpoint, is refused naming the cause.   restart.sh APP PRM OUT_DIR
 set -euo pipefail
 app=$1 prm=$2 out=$3
+source "$(dirname "$0")/stop_and_continue.sh"
 rm -rf "$out"; mkdir -p "$out"
 small=(--set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Coupling/DEM layer thickness=8e-6"
        --set "Run/Sliding distance=6e-6" --set "Output/Output interval=0.1e-6"
@@ -14,18 +15,8 @@ small=(--set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Coupling/DEM
 for model in coupled "pure DEM"; do
   tag=${model// /_}
   "$app" "$prm" "${small[@]}" --set "Model/Model=$model" --set "Output/Directory=$out/straight_$tag" > "$out/straight_$tag.log"
-  set +e
-  "$app" "$prm" "${small[@]}" --set "Model/Model=$model" --set "Run/Wall time limit=0.5" \
-    --set "Output/Directory=$out/cut_$tag" > "$out/cut_$tag.log"
-  rc=$?
-  stops=0
-  while [ $rc -eq 3 ] && [ $stops -lt 100 ]; do
-    stops=$((stops + 1))
-    "$app" --restart "$prm" "${small[@]}" --set "Model/Model=$model" --set "Run/Wall time limit=0.5" \
-      --set "Output/Directory=$out/cut_$tag" >> "$out/cut_$tag.log"
-    rc=$?
-  done
-  set -e
+  stop_and_continue "$out/cut_$tag.log" "$app" -- "$prm" "${small[@]}" --set "Model/Model=$model" \
+    --set "Output/Directory=$out/cut_$tag"
   [ $rc -eq 0 ] || { echo "$model: the continued run failed (exit $rc)"; tail -5 "$out/cut_$tag.log"; exit 1; }
   [ $stops -ge 1 ] || { echo "$model: the wall-time limit never stopped the run"; exit 1; }
   grep -q "restarted from" "$out/cut_$tag.log"
