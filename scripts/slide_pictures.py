@@ -147,9 +147,11 @@ def main():
         if not window[0] < window[1]:
             sys.exit("slide_pictures.py: --x-window X0 X1 needs X0 < X1 (um)")
         del args[i:i + 3]
-    if len(args) != 1:
+    if len(args) != 1 or args[0].startswith("-"):
         sys.exit(__doc__)
     out = args[0]
+    if not os.path.isfile(os.path.join(out, "timeseries.csv")):
+        sys.exit("slide_pictures.py: no timeseries.csv in %s (the run's Output/Directory)" % out)
     cof_picture(out)
     summary = load_summary(out)
     d = summary.get("element_size_m")
