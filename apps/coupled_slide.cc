@@ -244,15 +244,14 @@ int main(int argc, char **argv)
     const bool pe = dem_prm.plane_state == dem::PlaneState::plane_strain;
     // MPI (mpirun -np N coupled_slide ...): the FE blocks are distributed over
     // the ranks, the DEM is replicated (every rank builds and steps the same
-    // system, coupling/handshake.h). Rank 0 prints and writes the tables,
+    // system, coupling/handshake.h). Rank 0 prints (app::run_app silences the
+    // others' standard output) and writes the tables,
     // snapshots, summary and pictures; every rank writes its own checkpoint
     // (its FE part); decisions to stop are taken together.
     const MPI_Comm comm = MPI_COMM_WORLD;
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
     const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
     const bool root = rank == 0;
-    if (!root && !std::freopen("/dev/null", "w", stdout)) // the progress lines: rank 0's
-      throw std::runtime_error("cannot silence the standard output of MPI rank " + std::to_string(rank));
     auto write_file = [&](const std::string &path, const std::string &data)
     {
       if (root)

@@ -126,10 +126,8 @@ int main(int argc, char **argv)
     const app::OutputParameters out = app::parse_output(prm);
     // MPI (mpirun -np N wave_test ...): the coupled column's FE block is
     // distributed, its DEM and the reference models are on every rank; rank 0
-    // prints and writes the files
+    // prints (app::run_app silences the others) and writes the files
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-    if (!root && !std::freopen("/dev/null", "w", stdout))
-      throw std::runtime_error("cannot silence the standard output of an MPI rank");
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = list.waves.size() * list.directions.size() * list.angles.size() *
                           list.lambdas.size();

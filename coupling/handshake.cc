@@ -378,20 +378,18 @@ namespace coupling
     }
   }
 
+  double Handshake::fe_trial_velocity(unsigned int i, double h) const
+  {
+    const double m = fe_.lumped_mass().local_element(i);
+    return fe_.velocity().local_element(i) +
+           (h > 0 && m > 0 ? h * fe_.net_force().local_element(i) / m : 0.0);
+  }
+
   void Handshake::constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
                                          std::vector<double> &vdy) const
   {
-    const fem::Vec &v = fe_.velocity();
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
-    const fem::Vec &f = fe_.net_force();
-    const fem::Vec &m = fe_.lumped_mass();
-    gather(nodes_,
-           [&](unsigned int i)
-           {
-             return v.local_element(i) +
-                    (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0);
-           },
-           vfe);
+    gather(nodes_, [&](unsigned int i) { return fe_trial_velocity(i, h); }, vfe);
     if (h > 0)
       add_pad_accelerations_at_band(h, vfe);
     // the band's elements only (indexed as band_)
@@ -564,14 +562,10 @@ namespace coupling
     constrained_velocities(vfe, vdx, vdy);
     // the scale: the largest constrained FE velocity anywhere in the block (its
     // owned entries, the pads' nodes with their reactions' share)
-    const fem::Vec &v = fe_.velocity();
-    const fem::Vec &f = fe_.net_force();
-    const fem::Vec &m = fe_.lumped_mass();
     const double h = at_half_step ? 0.5 * s_.dt() : 0.0;
     double vmax = 0;
-    for (unsigned int i = 0; i < v.locally_owned_size(); ++i)
-      vmax = std::max(vmax, std::abs(v.local_element(i) +
-                                     (h > 0 && m.local_element(i) > 0 ? h * f.local_element(i) / m.local_element(i) : 0.0)));
+    for (unsigned int i = 0; i < fe_.velocity().locally_owned_size(); ++i)
+      vmax = std::max(vmax, std::abs(fe_trial_velocity(i, h)));
     for (double x : vfe)
       vmax = std::max(vmax, std::abs(x));
     vmax = dealii::Utilities::MPI::max(vmax, comm_);

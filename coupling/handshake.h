@@ -148,6 +148,8 @@ namespace coupling
     /// 10.8 % to 11.6 %, same results).
     void constrained_velocities(std::vector<double> &vfe, std::vector<double> &vdx,
                                 std::vector<double> &vdy) const;
+    /// v + h a of this rank's FE entry i (a = f / m; v where the mass is 0)
+    double fe_trial_velocity(unsigned int i, double h) const;
 
     fem::Block &fe_;
     dem::System &s_;

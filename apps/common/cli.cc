@@ -7,6 +7,7 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -214,7 +215,8 @@ namespace app
     std::vector<std::string> overrides;
     std::string file;
     // under mpirun every rank parses the same input and meets the same errors:
-    // rank 0 reports them (and prints what the apps print through the streams).
+    // rank 0 reports them, and prints what the apps print (printf and std::cout:
+    // the other ranks' standard output goes to /dev/null).
     // An error of the run itself may be one rank's own (a file, a step): each
     // rank that meets one reports it, naming itself, unless it is an input error
     // (std::invalid_argument, the same on every rank)
@@ -224,7 +226,9 @@ namespace app
     std::streambuf *const cerr_buf = std::cerr.rdbuf();
     if (rank != 0)
     {
-      std::cout.rdbuf(nullptr);
+      std::cout.flush();
+      if (!std::freopen("/dev/null", "w", stdout))
+        std::cout.rdbuf(nullptr);
       std::cerr.rdbuf(nullptr);
     }
     // On more than one rank a failed run aborts the job: a rank that returned
