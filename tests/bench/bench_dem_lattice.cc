@@ -4,9 +4,25 @@
 #include "lattice_helpers.h"
 
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+
+// FNV-1a over the bytes of a state array: an optimisation that must not change results
+// keeps this hash (printed, never asserted: it differs between compilers and flags)
+static std::uint64_t hash_of(const std::vector<double> &v, std::uint64_t h)
+{
+  for (double x : v)
+  {
+    unsigned char b[sizeof x];
+    std::memcpy(b, &x, sizeof x);
+    for (unsigned char c : b)
+      h = (h ^ c) * 1099511628211ull;
+  }
+  return h;
+}
 
 int main(int argc, char **argv)
 {
@@ -37,10 +53,14 @@ int main(int argc, char **argv)
     std::size_t plastic = 0;
     for (std::size_t k = 0; k < s.e.size(); ++k)
       plastic += s.e.eps_p[k] > 0;
+    std::uint64_t h = 14695981039346656037ull;
+    for (const auto *v : {&s.e.x, &s.e.y, &s.e.theta, &s.e.vx, &s.e.sxx, &s.e.eps_p, &s.p.s_ij,
+                          &s.p.t_ji, &s.p.q_ij, &s.p.w_ij})
+      h = hash_of(*v, h);
     std::printf("%s: %zu elements, %zu pairs, %d steps, %.3f s, %.3g element-steps/s, %.0f %% "
-                "elements plastic\n",
+                "elements plastic, state hash %016llx\n",
                 ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", s.e.size(),
                 s.p.size(), steps, wall, static_cast<double>(steps) * s.e.size() / wall,
-                100.0 * plastic / s.e.size());
+                100.0 * plastic / s.e.size(), static_cast<unsigned long long>(h));
   }
 }
