@@ -42,20 +42,6 @@ namespace dem
 
   namespace
   {
-    // atan2(s, c) of two unit vectors for the small rotation of a pair in one step:
-    // asin(s) by its series to s^9 without a division (relative error < 1e-21 below
-    // |s| = 1e-2), atan2 otherwise.
-    inline double small_angle(double s, double c)
-    {
-      if (c > 0.0 && std::abs(s) < 1e-2)
-      {
-        const double s2 = s * s;
-        return s * (1.0 + s2 * (1.0 / 6.0 +
-                                s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
-      }
-      return std::atan2(s, c);
-    }
-
     inline double det3(const double A[3][3])
     {
       return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
@@ -286,6 +272,107 @@ namespace dem
     }
   }
 
+  namespace
+  {
+// Loops written to vectorize get AVX-512 and AVX2 clones, chosen at run time by the CPU
+// (the build stays portable: the default clone is plain x86-64). dem/ is compiled with
+// -ffp-contract=off (AVX-512F has fused multiply-adds), so every clone rounds alike:
+// results do not depend on the CPU (bench_dem_lattice's state hash).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(DEM_NO_CLONES)
+#define DEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define DEM_VECTOR_CLONES
+#endif
+    /// Inputs and outputs of pair_geometry (every array indexed by pair)
+    struct PairGeometryArrays
+    {
+      const std::int32_t *i, *j;
+      const double *x, *y, *dtheta;      // element positions and rotation increments
+      const double *nx_old, *ny_old;     // normals of the last step
+      const double *q_ij, *q_ji, *s_ij, *s_ji, *t_ij, *t_ji;
+      double *r;                         // in: last distance, out: current distance
+      double *nx, *ny;                   // current normals (not nx_old / ny_old)
+      double *rx, *ry, *dr, *du, *mid, *inv_den, *de0, *dg0, *eps;
+      double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
+    };
+
+    /// The arithmetic of kinematics_pass for pairs [k0, k1) of every stage (what only
+    /// lattice pairs use is computed for all and ignored for the others): no scatter
+    /// and no branch, so that the compiler vectorizes it. Returns the number of pairs
+    /// whose rotation left the series (kinematics_pass gives them atan2).
+    /// Periodic lengths lx, ly are 0 in a direction that is not periodic.
+    template <bool trace_closure>
+    DEM_VECTOR_CLONES std::size_t pair_geometry(const PairGeometryArrays &a, std::size_t np, double lx,
+                              double ly, double two_g)
+    {
+      const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
+      const double *__restrict x = a.x, *__restrict y = a.y, *__restrict dth = a.dtheta;
+      const double *__restrict nxo = a.nx_old, *__restrict nyo = a.ny_old;
+      const double *__restrict qij = a.q_ij, *__restrict qji = a.q_ji;
+      const double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji;
+      const double *__restrict tij = a.t_ij, *__restrict tji = a.t_ji;
+      double *__restrict r = a.r, *__restrict nx = a.nx, *__restrict ny = a.ny;
+      double *__restrict rxo = a.rx, *__restrict ryo = a.ry, *__restrict dro = a.dr;
+      double *__restrict duo = a.du, *__restrict mido = a.mid, *__restrict ido = a.inv_den;
+      double *__restrict de0 = a.de0, *__restrict dg0 = a.dg0, *__restrict epso = a.eps;
+      double *__restrict s1o = a.s1, *__restrict t1o = a.t1, *__restrict s2o = a.s2,
+                         *__restrict t2o = a.t2;
+      // half periods (infinite where not periodic: the image shift is then 0)
+      const double hx = lx > 0.0 ? 0.5 * lx : HUGE_VAL, hy = ly > 0.0 ? 0.5 * ly : HUGE_VAL;
+      std::size_t outside = 0;
+      // no store aliases a load (GCC ignores __restrict on these locals)
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < np; ++k)
+      {
+        const int ea = pi[k], eb = pj[k];
+        double rx = x[eb] - x[ea], ry = y[eb] - y[ea];
+        // Box::nearest_image in a form the vectorizer takes (the same sums)
+        rx += (rx > hx ? -lx : 0.0) + (rx < -hx ? lx : 0.0);
+        ry += (ry > hy ? -ly : 0.0) + (ry < -hy ? ly : 0.0);
+        const double rn = std::sqrt(rx * rx + ry * ry);
+        const double inv = 1.0 / rn;
+        const double nxn = rx * inv, nyn = ry * inv;
+        const double s = nxo[k] * nyn - nyo[k] * nxn;
+        const double c = nxo[k] * nxn + nyo[k] * nyn;
+        // the pair's rotation atan2(s, c) in one step: asin(s) by its series to s^9
+        // without a division (relative error < 1e-21 below |s| = 1e-2), atan2 outside
+        outside += !((c > 0.0) & (std::abs(s) < 1e-2));
+        const double s2 = s * s;
+        const double dphi =
+            s * (1.0 + s2 * (1.0 / 6.0 +
+                             s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
+        // midpoint arms: the normal strain increment dr / (r_old + dr/2) sums to
+        // ln(r/r0) to third order, so a closed cycle of r leaves no strain (with
+        // dr / r_old each cycle of amplitude eps ratchets the strain by ~eps^2)
+        const double dr = rn - r[k];
+        const double mid = 1.0 + 0.5 * dr / (qij[k] + qji[k]);
+        const double qa = qij[k] * mid, qb = qji[k] * mid, qsum = qa + qb;
+        const double du = qsum * dphi - (qa * dth[ea] + qb * dth[eb]);
+        rxo[k] = rx, ryo[k] = ry, dro[k] = dr, duo[k] = du;
+        nx[k] = nxn, ny[k] = nyn, r[k] = rn;
+        // the split without the D terms (the D terms are added in split_pass)
+        epso[k] = two_g * dr / qsum;
+        const double inv_den = 1.0 / (two_g * qsum);
+        ido[k] = inv_den;
+        mido[k] = mid;
+        const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
+        const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
+        const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+        de0[k] = de_a;
+        dg0[k] = dg_a;
+        if constexpr (trace_closure)
+        {
+          // the closed form for the j side (same denominator: no division by q_ji)
+          const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
+          const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+          s1o[k] = sa + two_g * de_a, s2o[k] = sb + two_g * de_b;
+          t1o[k] = ta + two_g * dg_a, t2o[k] = tb + two_g * dg_b;
+        }
+      }
+      return outside;
+    }
+  } // namespace
+
   void System::kinematics_pass()
   {
     const std::size_t n = e.size();
@@ -293,59 +380,67 @@ namespace dem
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
-    for (std::size_t k = 0; k < np; ++k)
-    {
-      const int a = p.i[k], b = p.j[k];
-      double rx = e.x[b] - e.x[a], ry = e.y[b] - e.y[a];
-      box.nearest_image(rx, ry);
-      const double rn = std::sqrt(rx * rx + ry * ry);
-      const double inv = 1.0 / rn;
-      const double nxn = rx * inv, nyn = ry * inv;
-      const double s = p.nx[k] * nyn - p.ny[k] * nxn;
-      const double c = p.nx[k] * nxn + p.ny[k] * nyn;
-      const double dphi = small_angle(s, c);
-      // midpoint arms: the normal strain increment dr / (r_old + dr/2) sums to
-      // ln(r/r0) to third order, so a closed cycle of r leaves no strain (with
-      // dr / r_old each cycle of amplitude eps ratchets the strain by ~eps^2)
-      const double dr = rn - p.r[k];
-      const double mid = 1.0 + 0.5 * dr / (p.q_ij[k] + p.q_ji[k]);
-      const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
-      dr_[k] = dr;
-      du_[k] = qsum * dphi - (qa * e.dtheta[a] + qb * e.dtheta[b]);
-      p.nx[k] = nxn;
-      p.ny[k] = nyn;
-      p.r[k] = rn;
-      if (!in_lattice(p.stage[k]))
-        continue;
-      const double wa = pw_a_[k], wb = pw_b_[k];
-      const double eps = two_g * dr / qsum;
-      // the split without the D terms (the D terms are added in split_pass), and
-      // the current fabric F
+    for (Vec *v : {&nx_new_, &ny_new_, &rx_, &ry_, &eps_})
+      v->resize(np); // within capacity after the first steps: no allocation
+    if (trace_closure)
+      for (Vec *v : {&s1_, &t1_, &s2_, &t2_})
+        v->resize(np);
+    // 1. the arithmetic of every pair, vectorized (pair_geometry)
+    const PairGeometryArrays g{p.i.data(),      p.j.data(),      e.x.data(),     e.y.data(),
+                               e.dtheta.data(), p.nx.data(),     p.ny.data(),    p.q_ij.data(),
+                               p.q_ji.data(),   p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),
+                               p.t_ji.data(),   p.r.data(),      nx_new_.data(), ny_new_.data(),
+                               rx_.data(),      ry_.data(),      dr_.data(),     du_.data(),
+                               mid_.data(),     inv_den_.data(), de0_.data(),    dg0_.data(),
+                               eps_.data(),     s1_.data(),      t1_.data(),     s2_.data(),
+                               t2_.data()};
+    const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
+    const std::size_t outside = trace_closure ? pair_geometry<true>(g, np, lx, ly, two_g)
+                                              : pair_geometry<false>(g, np, lx, ly, two_g);
+    // 2. the rare pairs that turned too far for the series: atan2, and what depends on du
+    if (outside > 0)
+      for (std::size_t k = 0; k < np; ++k)
       {
-        const double inv_den = 1.0 / (two_g * qsum);
-        inv_den_[k] = inv_den;
-        mid_[k] = mid;
-        const double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-        const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
+        const double nxn = nx_new_[k], nyn = ny_new_[k];
+        const double s = p.nx[k] * nyn - p.ny[k] * nxn;
+        const double c = p.nx[k] * nxn + p.ny[k] * nyn;
+        if (c > 0.0 && std::abs(s) < 1e-2)
+          continue;
+        const int a = p.i[k], b = p.j[k];
+        const double mid = mid_[k];
+        const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
+        du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
+        const double inv_den = inv_den_[k];
+        const double ta = p.t_ij[k], tb = p.t_ji[k];
         const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
-        de0_[k] = de_a;
+        dg0_[k] = dg_a;
         if (trace_closure)
         {
-          // the closed form for the j side (same denominator: no division by q_ji)
-          const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
           const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
-          double s1 = sa + two_g * de_a, s2 = sb + two_g * de_b;
-          double t1 = ta + two_g * dg_a, t2 = tb + two_g * dg_b;
-          acc_[a].add_traction(wa, nxn, nyn, s1, t1);
-          acc_[b].add_traction(wb, nxn, nyn, s2, t2);
+          t1_[k] = ta + two_g * dg_a, t2_[k] = tb + two_g * dg_b;
         }
-        dg0_[k] = dg_a;
-        acc_[a].add_fabric(wa, nxn, nyn);
-        acc_[b].add_fabric(wb, nxn, nyn);
       }
+    p.nx.swap(nx_new_);
+    p.ny.swap(ny_new_);
+    // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
+    for (std::size_t k = 0; k < np; ++k)
+    {
+      if (!in_lattice(p.stage[k]))
+        continue;
+      const int a = p.i[k], b = p.j[k];
+      const double nxn = p.nx[k], nyn = p.ny[k];
+      const double wa = pw_a_[k], wb = pw_b_[k];
+      if (trace_closure)
+      {
+        acc_[a].add_traction(wa, nxn, nyn, s1_[k], t1_[k]);
+        acc_[b].add_traction(wb, nxn, nyn, s2_[k], t2_[k]);
+      }
+      acc_[a].add_fabric(wa, nxn, nyn);
+      acc_[b].add_fabric(wb, nxn, nyn);
+      const double eps = eps_[k];
       acc_[a].a += wa * eps;
       acc_[b].a += wb * eps;
-      const double X = p.xref[k], Y = p.yref[k];
+      const double X = p.xref[k], Y = p.yref[k], rx = rx_[k], ry = ry_[k];
       const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
       acc_[a].bxx += bxx, acc_[a].bxy += bxy, acc_[a].byx += byx, acc_[a].byy += byy;
       acc_[b].bxx += bxx, acc_[b].bxy += bxy, acc_[b].byx += byx, acc_[b].byy += byy;
