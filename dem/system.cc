@@ -672,41 +672,81 @@ namespace dem
     }
   }
 
+  namespace
+  {
+    /// Arrays of split_pairs (indexed by pair; dsm by element)
+    struct SplitArrays
+    {
+      const std::uint8_t *stage;
+      const std::int32_t *i, *j;
+      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm;
+      double *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji; // updated on lattice pairs only
+    };
+
+    /// The arithmetic of split_pass (Newton's third law for the new totals, DESIGN.md
+    /// 3.3) on every pair, applied to the lattice pairs only: no scatter and no
+    /// branch, so that it vectorizes
+    DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g,
+                                       double D)
+    {
+      const std::uint8_t *__restrict stage = a.stage;
+      const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
+      const double *__restrict midv = a.mid, *__restrict idv = a.inv_den, *__restrict drv = a.dr;
+      const double *__restrict duv = a.du, *__restrict de0 = a.de0, *__restrict dg0 = a.dg0;
+      const double *__restrict ba = a.beta_a, *__restrict bb = a.beta_b, *__restrict dsm = a.dsm;
+      double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji, *__restrict tij = a.t_ij;
+      double *__restrict tji = a.t_ji, *__restrict qij = a.q_ij, *__restrict qji = a.q_ji;
+      // no store aliases a load (GCC ignores __restrict on these locals)
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < np; ++k)
+      {
+        const bool lattice = stage[k] == static_cast<std::uint8_t>(PairStage::linked);
+        const double q0a = qij[k], q0b = qji[k];
+        const double mid = midv[k];
+        const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
+        const double inv_den = idv[k];
+        const double dr = drv[k], du = duv[k];
+        const double da = D * dsm[pi[k]] * ba[k], db = D * dsm[pj[k]] * bb[k];
+        const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
+        const double de_a = de0[k] + qb * (db - da) * inv_den;
+        const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
+        const double dg_a = dg0[k];
+        const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+        // the increments times 1 on lattice pairs (exact) and 0 on the others: their
+        // values stay (the increments are finite there; at most a zero's sign changes).
+        // GCC 12 vectorizes this form, not the select of new and old values
+        const double m = lattice ? 1.0 : 0.0;
+        sij[k] = sa + m * (two_g * de_a + da);
+        sji[k] = sb + m * (two_g * de_b + db);
+        tij[k] = ta + m * (two_g * dg_a);
+        tji[k] = tb + m * (two_g * dg_b);
+        qij[k] = q0a + m * (qa * de_a);
+        qji[k] = q0b + m * (qb * de_b);
+      }
+    }
+  } // namespace
+
   void System::split_pass()
   {
     const std::size_t n = e.size();
     for (std::size_t k = 0; k < n; ++k)
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
-    const double two_g = 2.0 * mc_.G, D = mc_.D;
     const std::size_t np = p.size();
+    const SplitArrays arrays{p.stage.data(), p.i.data(),     p.j.data(),     mid_.data(),
+                             inv_den_.data(), dr_.data(),    du_.data(),     de0_.data(),
+                             dg0_.data(),     beta_a_.data(), beta_b_.data(), dsm_.data(),
+                             p.s_ij.data(),   p.s_ji.data(), p.t_ij.data(),  p.t_ji.data(),
+                             p.q_ij.data(),   p.q_ji.data()};
+    split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
+    // the element sums in pair order
     for (std::size_t k = 0; k < np; ++k)
     {
       if (!in_lattice(p.stage[k]))
         continue;
       const int a = p.i[k], b = p.j[k];
-      const double q0a = p.q_ij[k], q0b = p.q_ji[k];
-      const double mid = mid_[k];
-      const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
-      const double inv_den = inv_den_[k];
-      const double dr = dr_[k], du = du_[k];
-      const double da = D * dsm_[a] * beta_a_[k], db = D * dsm_[b] * beta_b_[k];
-      double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-      // Newton's third law for the new totals (DESIGN.md 3.3)
-      const double de_a = de0_[k] + qb * (db - da) * inv_den;
-      const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
-      const double dg_a = dg0_[k];
-      const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
-      sa += two_g * de_a + da;
-      sb += two_g * de_b + db;
-      ta += two_g * dg_a;
-      tb += two_g * dg_b;
-      p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-      p.q_ij[k] = q0a + qa * de_a;
-      p.q_ji[k] = q0b + qb * de_b;
       const double nx = p.nx[k], ny = p.ny[k];
-      const double wa = pw_a_[k], wb = pw_b_[k];
-      acc_[a].add_traction(wa, nx, ny, sa, ta); // the j side gives the same form
-      acc_[b].add_traction(wb, nx, ny, sb, tb);
+      acc_[a].add_traction(pw_a_[k], nx, ny, p.s_ij[k], p.t_ij[k]); // the j side: same form
+      acc_[b].add_traction(pw_b_[k], nx, ny, p.s_ji[k], p.t_ji[k]);
     }
   }
 
