@@ -287,23 +287,23 @@ namespace dem
     struct PairGeometryArrays
     {
       const std::int32_t *i, *j;
-      const double *x, *y, *dtheta;      // element positions and rotation increments
-      const double *nx_old, *ny_old;     // normals of the last step
+      const double *x, *y, *dtheta;  // element positions and rotation increments
+      const double *nx_old, *ny_old; // normals of the last step
       const double *q_ij, *q_ji, *s_ij, *s_ji, *t_ij, *t_ji;
-      double *r;                         // in: last distance, out: current distance
-      double *nx, *ny;                   // current normals (not nx_old / ny_old)
+      double *r;       // in: last distance, out: current distance
+      double *nx, *ny; // current normals (not nx_old / ny_old)
       double *rx, *ry, *dr, *du, *mid, *inv_den, *de0, *dg0, *eps;
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
 
-    /// The arithmetic of kinematics_pass for pairs [k0, k1) of every stage (what only
+    /// The arithmetic of kinematics_pass for every pair, of any stage (what only
     /// lattice pairs use is computed for all and ignored for the others): no scatter
     /// and no branch, so that the compiler vectorizes it. Returns the number of pairs
     /// whose rotation left the series (kinematics_pass gives them atan2).
     /// Periodic lengths lx, ly are 0 in a direction that is not periodic.
     template <bool trace_closure>
-    DEM_VECTOR_CLONES std::size_t pair_geometry(const PairGeometryArrays &a, std::size_t np, double lx,
-                              double ly, double two_g)
+    DEM_VECTOR_CLONES std::size_t pair_geometry(const PairGeometryArrays &a, std::size_t np,
+                                                double lx, double ly, double two_g)
     {
       const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
       const double *__restrict x = a.x, *__restrict y = a.y, *__restrict dth = a.dtheta;
@@ -339,8 +339,8 @@ namespace dem
         outside += !((c > 0.0) & (std::abs(s) < 1e-2));
         const double s2 = s * s;
         const double dphi =
-            s * (1.0 + s2 * (1.0 / 6.0 +
-                             s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
+            s * (1.0 +
+                 s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0)))));
         // midpoint arms: the normal strain increment dr / (r_old + dr/2) sums to
         // ln(r/r0) to third order, so a closed cycle of r leaves no strain (with
         // dr / r_old each cycle of amplitude eps ratchets the strain by ~eps^2)
@@ -386,18 +386,18 @@ namespace dem
       for (Vec *v : {&s1_, &t1_, &s2_, &t2_})
         v->resize(np);
     // 1. the arithmetic of every pair, vectorized (pair_geometry)
-    const PairGeometryArrays g{p.i.data(),      p.j.data(),      e.x.data(),     e.y.data(),
-                               e.dtheta.data(), p.nx.data(),     p.ny.data(),    p.q_ij.data(),
-                               p.q_ji.data(),   p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),
-                               p.t_ji.data(),   p.r.data(),      nx_new_.data(), ny_new_.data(),
-                               rx_.data(),      ry_.data(),      dr_.data(),     du_.data(),
-                               mid_.data(),     inv_den_.data(), de0_.data(),    dg0_.data(),
-                               eps_.data(),     s1_.data(),      t1_.data(),     s2_.data(),
-                               t2_.data()};
+    const PairGeometryArrays g{
+        p.i.data(),     p.j.data(),      e.x.data(),    e.y.data(),    e.dtheta.data(),
+        p.nx.data(),    p.ny.data(),     p.q_ij.data(), p.q_ji.data(), p.s_ij.data(),
+        p.s_ji.data(),  p.t_ij.data(),   p.t_ji.data(), p.r.data(),    nx_new_.data(),
+        ny_new_.data(), rx_.data(),      ry_.data(),    dr_.data(),    du_.data(),
+        mid_.data(),    inv_den_.data(), de0_.data(),   dg0_.data(),   eps_.data(),
+        s1_.data(),     t1_.data(),      s2_.data(),    t2_.data()};
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
     const std::size_t outside = trace_closure ? pair_geometry<true>(g, np, lx, ly, two_g)
                                               : pair_geometry<false>(g, np, lx, ly, two_g);
     // 2. the rare pairs that turned too far for the series: atan2, and what depends on du
+    //    (Fabric.TurnedDebrisClusterKeepsItsStress takes this path 720 times)
     if (outside > 0)
       for (std::size_t k = 0; k < np; ++k)
       {
@@ -686,8 +686,7 @@ namespace dem
     /// The arithmetic of split_pass (Newton's third law for the new totals, DESIGN.md
     /// 3.3) on every pair, applied to the lattice pairs only: no scatter and no
     /// branch, so that it vectorizes
-    DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g,
-                                       double D)
+    DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g, double D)
     {
       const std::uint8_t *__restrict stage = a.stage;
       const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
@@ -732,10 +731,10 @@ namespace dem
     for (std::size_t k = 0; k < n; ++k)
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
     const std::size_t np = p.size();
-    const SplitArrays arrays{p.stage.data(), p.i.data(),     p.j.data(),     mid_.data(),
-                             inv_den_.data(), dr_.data(),    du_.data(),     de0_.data(),
+    const SplitArrays arrays{p.stage.data(),  p.i.data(),     p.j.data(),     mid_.data(),
+                             inv_den_.data(), dr_.data(),     du_.data(),     de0_.data(),
                              dg0_.data(),     beta_a_.data(), beta_b_.data(), dsm_.data(),
-                             p.s_ij.data(),   p.s_ji.data(), p.t_ij.data(),  p.t_ji.data(),
+                             p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};
     split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
     // the element sums in pair order
@@ -779,7 +778,8 @@ namespace dem
         lat_tr_[k] = lat_f_[k] = 0.0;
         continue;
       }
-      lat_tr_[k] = (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
+      lat_tr_[k] =
+          (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
       lat_f_[k] = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
     }
   }
@@ -922,9 +922,9 @@ namespace dem
               e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares) ||
               std::abs(p0 + padd - p_anchor) > 0.5 * material.yield_stress;
           const double p1 = reanchor ? p_anchor : p0 + padd;
-          energy.plastic += e.volume0[k] * element_j(k) *
-                            (volumetric_energy_density(k, p0, tszz_[k]) -
-                             volumetric_energy_density(k, p1, szz));
+          energy.plastic +=
+              e.volume0[k] * element_j(k) *
+              (volumetric_energy_density(k, p0, tszz_[k]) - volumetric_energy_density(k, p1, szz));
           e.p_side[k] = p1;
         }
       }
@@ -978,10 +978,9 @@ namespace dem
       const double cd = prm.damping_ratio * pc_[k];
       const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
       const double vn = rvx * nx + rvy * ny;
-      const double vt =
-          tangential_damping
-              ? -rvx * ny + rvy * nx - (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b])
-              : 0.0;
+      const double vt = tangential_damping ? -rvx * ny + rvy * nx -
+                                                 (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b])
+                                           : 0.0;
       fx += cd * (vn * nx - vt * ny);
       fy += cd * (vn * ny + vt * nx);
       tq += cd * vt;
@@ -1044,11 +1043,10 @@ namespace dem
         // at 2.28 % without and 0.30 % with it (5.24 % before either change).
         // (all per reference volume, times the J of the pair's forces)
         energy.plastic +=
-            pair_j(k) *
-            (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-             pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-             aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
+            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
       if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
