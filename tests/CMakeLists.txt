@@ -163,6 +163,11 @@ set_tests_properties(study_runner_runs_and_resumes PROPERTIES DEPENDS coupled_sl
 # Issue 7: the pilot's recommendation follows the damage depth (two constructed scenes)
 add_test(NAME coupled_slide_pilot_shallow_vs_deep
   COMMAND bash ${SCENE}/pilot_compare.sh ${SLIDE} ${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm ${CMAKE_CURRENT_BINARY_DIR}/out_pilot)
+# The AVX-512 / AVX2 clones of the DEM's vectorized loops (whichever this CPU runs) give
+# the plain x86-64 code's results bit for bit
+add_test(NAME dem_clones_bit_identical
+  COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scene/clones_identical.sh
+    $<TARGET_FILE:bench_dem_lattice> $<TARGET_FILE:bench_dem_lattice_noclones>)
 add_test(NAME bad_slide_unwritable_output
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=/dev/null/fdc
     "-DARGS=--set;Output/Directory=/dev/null/fdc;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"

@@ -2,6 +2,10 @@
 add_executable(bench_dem_lattice bench_dem_lattice.cc)
 target_link_libraries(bench_dem_lattice PRIVATE dem)
 target_include_directories(bench_dem_lattice PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
+# the same benchmark on dem_noclones (no vector clones), for dem_clones_bit_identical
+add_executable(bench_dem_lattice_noclones bench_dem_lattice.cc)
+target_link_libraries(bench_dem_lattice_noclones PRIVATE dem_noclones)
+target_include_directories(bench_dem_lattice_noclones PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
 add_executable(bench_dem_interface bench_dem_interface.cc)
 target_link_libraries(bench_dem_interface PRIVATE dem)
 target_include_directories(bench_dem_interface PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/unit)
