@@ -283,7 +283,8 @@ namespace dem
 #else
 #define DEM_VECTOR_CLONES
 #endif
-    /// Inputs and outputs of pair_geometry (every array indexed by pair)
+    /// Inputs and outputs of pair_geometry: per-pair arrays from the chunk's first pair
+    /// (x, y, dtheta by element)
     struct PairGeometryArrays
     {
       const std::int32_t *i, *j;
@@ -296,7 +297,7 @@ namespace dem
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
 
-    /// The arithmetic of kinematics_pass for every pair, of any stage (what only
+    /// The arithmetic of kinematics_pass for np pairs of any stage (what only
     /// lattice pairs use is computed for all and ignored for the others): no scatter
     /// and no branch, so that the compiler vectorizes it. Returns the number of pairs
     /// whose rotation left the series (kinematics_pass gives them atan2).
@@ -380,70 +381,98 @@ namespace dem
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
-    for (Vec *v : {&nx_new_, &ny_new_, &rx_, &ry_, &eps_})
-      v->resize(np); // within capacity after the first steps: no allocation
-    if (trace_closure)
-      for (Vec *v : {&s1_, &t1_, &s2_, &t2_})
-        v->resize(np);
-    // 1. the arithmetic of every pair, vectorized (pair_geometry)
-    const PairGeometryArrays g{
-        p.i.data(),     p.j.data(),      e.x.data(),    e.y.data(),    e.dtheta.data(),
-        p.nx.data(),    p.ny.data(),     p.q_ij.data(), p.q_ji.data(), p.s_ij.data(),
-        p.s_ji.data(),  p.t_ij.data(),   p.t_ji.data(), p.r.data(),    nx_new_.data(),
-        ny_new_.data(), rx_.data(),      ry_.data(),    dr_.data(),    du_.data(),
-        mid_.data(),    inv_den_.data(), de0_.data(),   dg0_.data(),   eps_.data(),
-        s1_.data(),     t1_.data(),      s2_.data(),    t2_.data()};
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
-    const std::size_t outside = trace_closure ? pair_geometry<true>(g, np, lx, ly, two_g)
-                                              : pair_geometry<false>(g, np, lx, ly, two_g);
-    // 2. the rare pairs that turned too far for the series: atan2, and what depends on du
-    //    (Fabric.TurnedDebrisClusterKeepsItsStress takes this path 720 times)
-    if (outside > 0)
-      for (std::size_t k = 0; k < np; ++k)
+    // chunks of pairs: what stays within the pass (new normals, r, eps, the trial side
+    // values) lives in L1 between the vector loop and the sums (18 kB on the stack)
+    constexpr std::size_t chunk = 256;
+    double nxc[chunk], nyc[chunk], rxc[chunk], ryc[chunk], epsc[chunk];
+    double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
+    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
+    {
+      const std::size_t m = std::min(chunk, np - k0);
+      // 1. the arithmetic of the chunk's pairs, vectorized (pair_geometry)
+      const PairGeometryArrays g{p.i.data() + k0,
+                                 p.j.data() + k0,
+                                 e.x.data(),
+                                 e.y.data(),
+                                 e.dtheta.data(),
+                                 p.nx.data() + k0,
+                                 p.ny.data() + k0,
+                                 p.q_ij.data() + k0,
+                                 p.q_ji.data() + k0,
+                                 p.s_ij.data() + k0,
+                                 p.s_ji.data() + k0,
+                                 p.t_ij.data() + k0,
+                                 p.t_ji.data() + k0,
+                                 p.r.data() + k0,
+                                 nxc,
+                                 nyc,
+                                 rxc,
+                                 ryc,
+                                 dr_.data() + k0,
+                                 du_.data() + k0,
+                                 mid_.data() + k0,
+                                 inv_den_.data() + k0,
+                                 de0_.data() + k0,
+                                 dg0_.data() + k0,
+                                 epsc,
+                                 s1c,
+                                 t1c,
+                                 s2c,
+                                 t2c};
+      const std::size_t outside = trace_closure ? pair_geometry<true>(g, m, lx, ly, two_g)
+                                                : pair_geometry<false>(g, m, lx, ly, two_g);
+      // 2. the rare pairs that turned too far for the series: atan2, and what depends
+      //    on du (Fabric.TurnedDebrisClusterKeepsItsStress takes this path 720 times)
+      if (outside > 0)
+        for (std::size_t o = 0; o < m; ++o)
+        {
+          const std::size_t k = k0 + o;
+          const double nxn = nxc[o], nyn = nyc[o];
+          const double s = p.nx[k] * nyn - p.ny[k] * nxn;
+          const double c = p.nx[k] * nxn + p.ny[k] * nyn;
+          if (c > 0.0 && std::abs(s) < 1e-2)
+            continue;
+          const int a = p.i[k], b = p.j[k];
+          const double mid = mid_[k];
+          const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
+          du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
+          const double inv_den = inv_den_[k];
+          const double ta = p.t_ij[k], tb = p.t_ji[k];
+          const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
+          dg0_[k] = dg_a;
+          if (trace_closure)
+          {
+            const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
+            t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
+          }
+        }
+      std::copy_n(nxc, m, p.nx.begin() + k0);
+      std::copy_n(nyc, m, p.ny.begin() + k0);
+      // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
+      for (std::size_t o = 0; o < m; ++o)
       {
-        const double nxn = nx_new_[k], nyn = ny_new_[k];
-        const double s = p.nx[k] * nyn - p.ny[k] * nxn;
-        const double c = p.nx[k] * nxn + p.ny[k] * nyn;
-        if (c > 0.0 && std::abs(s) < 1e-2)
+        const std::size_t k = k0 + o;
+        if (!in_lattice(p.stage[k]))
           continue;
         const int a = p.i[k], b = p.j[k];
-        const double mid = mid_[k];
-        const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
-        du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
-        const double inv_den = inv_den_[k];
-        const double ta = p.t_ij[k], tb = p.t_ji[k];
-        const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
-        dg0_[k] = dg_a;
+        const double nxn = nxc[o], nyn = nyc[o];
+        const double wa = pw_a_[k], wb = pw_b_[k];
         if (trace_closure)
         {
-          const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
-          t1_[k] = ta + two_g * dg_a, t2_[k] = tb + two_g * dg_b;
+          acc_[a].add_traction(wa, nxn, nyn, s1c[o], t1c[o]);
+          acc_[b].add_traction(wb, nxn, nyn, s2c[o], t2c[o]);
         }
+        acc_[a].add_fabric(wa, nxn, nyn);
+        acc_[b].add_fabric(wb, nxn, nyn);
+        const double eps = epsc[o];
+        acc_[a].a += wa * eps;
+        acc_[b].a += wb * eps;
+        const double X = p.xref[k], Y = p.yref[k], rx = rxc[o], ry = ryc[o];
+        const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
+        acc_[a].bxx += bxx, acc_[a].bxy += bxy, acc_[a].byx += byx, acc_[a].byy += byy;
+        acc_[b].bxx += bxx, acc_[b].bxy += bxy, acc_[b].byx += byx, acc_[b].byy += byy;
       }
-    p.nx.swap(nx_new_);
-    p.ny.swap(ny_new_);
-    // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
-    for (std::size_t k = 0; k < np; ++k)
-    {
-      if (!in_lattice(p.stage[k]))
-        continue;
-      const int a = p.i[k], b = p.j[k];
-      const double nxn = p.nx[k], nyn = p.ny[k];
-      const double wa = pw_a_[k], wb = pw_b_[k];
-      if (trace_closure)
-      {
-        acc_[a].add_traction(wa, nxn, nyn, s1_[k], t1_[k]);
-        acc_[b].add_traction(wb, nxn, nyn, s2_[k], t2_[k]);
-      }
-      acc_[a].add_fabric(wa, nxn, nyn);
-      acc_[b].add_fabric(wb, nxn, nyn);
-      const double eps = eps_[k];
-      acc_[a].a += wa * eps;
-      acc_[b].a += wb * eps;
-      const double X = p.xref[k], Y = p.yref[k], rx = rx_[k], ry = ry_[k];
-      const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
-      acc_[a].bxx += bxx, acc_[a].bxy += bxy, acc_[a].byx += byx, acc_[a].byy += byy;
-      acc_[b].bxx += bxx, acc_[b].bxy += bxy, acc_[b].byx += byx, acc_[b].byy += byy;
     }
   }
 

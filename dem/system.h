@@ -256,8 +256,6 @@ namespace dem
 
     // scratch per pair
     Vec dr_, du_, de0_, dg0_, inv_den_, mid_;
-    // scratch of kinematics_pass within a step (not carried over: not checkpointed)
-    Vec nx_new_, ny_new_, rx_, ry_, eps_, s1_, t1_, s2_, t2_;
     // scratch per element
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
