@@ -1045,40 +1045,45 @@ namespace dem
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
       const bool mapped =
           map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
-      const double spring0 =
-          mapped ? pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]) : 0.0;
+      if (!mapped)
+      {
+        // both ends' return maps are the identity (most pairs in most steps): the sides
+        // stay as they are, with no plastic work (correct_side would add +0 to the
+        // non-negative w), and only the force is left
+        const double area = face_area(k, p.weight[k]);
+        apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
+        continue;
+      }
+      const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]);
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
       p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
-      if (mapped)
-      {
-        // dissipation: the springs' share of the energy the returns release, and the
-        // energy the next split will remove by equalising the two sides (Newton's
-        // third law for the new totals: springs in series brought to one stress at
-        // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
-        const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
-        const double ds = sa - sb, dt = ta - tb;
-        // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
-        // correction itself: the drop alone counts the trial overshoot (first order in
-        // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
-        // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
-        // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
-        // Plane stress too since 2026-12-13: it was plane strain only, because in the
-        // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
-        // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
-        // cancelling the unbooked J - 1 work of the face areas. With the energies
-        // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
-        // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
-        // at 2.28 % without and 0.30 % with it (5.24 % before either change).
-        // (all per reference volume, times the J of the pair's forces)
-        energy.plastic +=
-            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
-      }
+      // dissipation: the springs' share of the energy the returns release, and the
+      // energy the next split will remove by equalising the two sides (Newton's
+      // third law for the new totals: springs in series brought to one stress at
+      // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
+      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+      const double ds = sa - sb, dt = ta - tb;
+      // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
+      // correction itself: the drop alone counts the trial overshoot (first order in
+      // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
+      // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
+      // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
+      // Plane stress too since 2026-12-13: it was plane strain only, because in the
+      // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
+      // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
+      // cancelling the unbooked J - 1 work of the face areas. With the energies
+      // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
+      // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
+      // at 2.28 % without and 0.30 % with it (5.24 % before either change).
+      // (all per reference volume, times the J of the pair's forces)
+      energy.plastic +=
+          pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                       pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                          p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                       aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-      if (ip.fracture && mapped && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
+      if (ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
           !(e.no_fracture[a] | e.no_fracture[b]))
         onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
 
