@@ -382,8 +382,9 @@ namespace dem
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
-    // chunks of pairs: what stays within the pass (new normals, r, eps, the trial side
-    // values) lives in L1 between the vector loop and the sums (18 kB on the stack)
+    // chunks of pairs: what stays within the pass (the new normals until the atan2
+    // pairs have used the old ones, the pair vectors, eps, the trial side values)
+    // lives in L1 between the vector loop and the sums (18 kB on the stack)
     constexpr std::size_t chunk = 256;
     double nxc[chunk], nyc[chunk], rxc[chunk], ryc[chunk], epsc[chunk];
     double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
