@@ -283,6 +283,22 @@ namespace dem
 #else
 #define DEM_VECTOR_CLONES
 #endif
+    /// Whether asin(s) by the series of pair_geometry gives a pair's rotation atan2(s, c)
+    /// in one step (relative error < 1e-21 below |s| = 1e-2)
+    inline bool series_turn(double s, double c)
+    {
+      return (c > 0.0) & (std::abs(s) < 1e-2);
+    }
+
+    /// The shear part of the split without the D terms: dg of the i side and the
+    /// closed form for the j side (same denominator: no division by q_ji)
+    inline void shear_split(double two_g, double du, double qa, double qb, double ta, double tb,
+                            double inv_den, double &dg_a, double &dg_b)
+    {
+      dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+      dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+    }
+
     /// Inputs and outputs of pair_geometry: per-pair arrays from the chunk's first pair
     /// (x, y, dtheta by element)
     struct PairGeometryArrays
@@ -336,8 +352,8 @@ namespace dem
         const double s = nxo[k] * nyn - nyo[k] * nxn;
         const double c = nxo[k] * nxn + nyo[k] * nyn;
         // the pair's rotation atan2(s, c) in one step: asin(s) by its series to s^9
-        // without a division (relative error < 1e-21 below |s| = 1e-2), atan2 outside
-        outside += !((c > 0.0) & (std::abs(s) < 1e-2));
+        // without a division, atan2 outside its range (series_turn)
+        outside += !series_turn(s, c);
         const double s2 = s * s;
         const double dphi =
             s * (1.0 +
@@ -358,14 +374,14 @@ namespace dem
         mido[k] = mid;
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
         const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
-        const double dg_a = (two_g * du + qb * (tb - ta)) * inv_den;
+        double dg_a, dg_b; // (dg_b is used only by the trace closure)
+        shear_split(two_g, du, qa, qb, ta, tb, inv_den, dg_a, dg_b);
         de0[k] = de_a;
         dg0[k] = dg_a;
         if constexpr (trace_closure)
         {
           // the closed form for the j side (same denominator: no division by q_ji)
           const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
-          const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
           s1o[k] = sa + two_g * de_a, s2o[k] = sb + two_g * de_b;
           t1o[k] = ta + two_g * dg_a, t2o[k] = tb + two_g * dg_b;
         }
@@ -432,21 +448,18 @@ namespace dem
           const double nxn = nxc[o], nyn = nyc[o];
           const double s = p.nx[k] * nyn - p.ny[k] * nxn;
           const double c = p.nx[k] * nxn + p.ny[k] * nyn;
-          if (c > 0.0 && std::abs(s) < 1e-2)
+          if (series_turn(s, c))
             continue;
           const int a = p.i[k], b = p.j[k];
           const double mid = mid_[k];
           const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
           du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
-          const double inv_den = inv_den_[k];
           const double ta = p.t_ij[k], tb = p.t_ji[k];
-          const double dg_a = (two_g * du_[k] + qb * (tb - ta)) * inv_den;
+          double dg_a, dg_b;
+          shear_split(two_g, du_[k], qa, qb, ta, tb, inv_den_[k], dg_a, dg_b);
           dg0_[k] = dg_a;
           if (trace_closure)
-          {
-            const double dg_b = (two_g * du_[k] + qa * (ta - tb)) * inv_den;
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
-          }
         }
       std::copy_n(nxc, m, p.nx.begin() + k0);
       std::copy_n(nyc, m, p.ny.begin() + k0);
@@ -1046,48 +1059,44 @@ namespace dem
       double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
       const bool mapped =
           map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
-      if (!mapped)
+      // most pairs in most steps have the identity map at both ends: their sides stay
+      // as they are, with no plastic work (correct_side would add +0 to the
+      // non-negative w), and only the force below is left
+      if (mapped)
       {
-        // both ends' return maps are the identity (most pairs in most steps): the sides
-        // stay as they are, with no plastic work (correct_side would add +0 to the
-        // non-negative w), and only the force is left
-        const double area = face_area(k, p.weight[k]);
-        apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
-        continue;
+        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]);
+        const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
+        p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
+        p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
+        // dissipation: the springs' share of the energy the returns release, and the
+        // energy the next split will remove by equalising the two sides (Newton's
+        // third law for the new totals: springs in series brought to one stress at
+        // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
+        const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+        const double ds = sa - sb, dt = ta - tb;
+        // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
+        // correction itself: the drop alone counts the trial overshoot (first order in
+        // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
+        // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
+        // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
+        // Plane stress too since 2026-12-13: it was plane strain only, because in the
+        // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
+        // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
+        // cancelling the unbooked J - 1 work of the face areas. With the energies
+        // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
+        // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
+        // at 2.28 % without and 0.30 % with it (5.24 % before either change).
+        // (all per reference volume, times the J of the pair's forces)
+        energy.plastic +=
+            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
+        p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
+        if (ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
+            !(e.no_fracture[a] | e.no_fracture[b]))
+          onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
       }
-      const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]);
-      const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
-      p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
-      p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
-      // dissipation: the springs' share of the energy the returns release, and the
-      // energy the next split will remove by equalising the two sides (Newton's
-      // third law for the new totals: springs in series brought to one stress at
-      // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
-      const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
-      const double ds = sa - sb, dt = ta - tb;
-      // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
-      // correction itself: the drop alone counts the trial overshoot (first order in
-      // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
-      // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
-      // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
-      // Plane stress too since 2026-12-13: it was plane strain only, because in the
-      // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
-      // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
-      // cancelling the unbooked J - 1 work of the face areas. With the energies
-      // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
-      // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
-      // at 2.28 % without and 0.30 % with it (5.24 % before either change).
-      // (all per reference volume, times the J of the pair's forces)
-      energy.plastic +=
-          pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                       pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                          p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-                       aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
-      p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-      if (ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
-          !(e.no_fracture[a] | e.no_fracture[b]))
-        onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
-
       const double area = face_area(k, p.weight[k]);
       apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
     }

@@ -11,7 +11,8 @@
 #include <random>
 
 // FNV-1a over the bytes of a state array: an optimisation that must not change results
-// keeps this hash (printed, never asserted: it differs between compilers and flags)
+// keeps this hash. It differs between compilers and flags, so no stored value is
+// asserted; the ctest dem_clones_bit_identical compares two builds' hashes.
 static std::uint64_t hash_of(const std::vector<double> &v, std::uint64_t h)
 {
   for (double x : v)
