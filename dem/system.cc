@@ -1043,27 +1043,102 @@ namespace dem
                      : von_mises(p.s_ji[k], tt, p.t_ji[k], e.szz[el]);
   }
 
+  namespace
+  {
+    /// Inputs and outputs of pair_forces: per-pair arrays from the chunk's first pair
+    /// (jr, vx, vy, omega by element)
+    struct PairForceArrays
+    {
+      const std::int32_t *i, *j;
+      const double *nx, *ny, *s_ij, *s_ji, *t_ij, *t_ji, *area0, *weight, *q_ij, *q_ji, *pc;
+      const double *jr, *vx, *vy, *omega;
+      double *fx, *fy, *tq_a, *tq_b, *damping_work;
+    };
+
+    /// The arithmetic of apply_pair_force for a linked pair (the mean of both sides
+    /// times face_area(k, weight), pair damping with its tangential part) for np
+    /// pairs of any stage (correction_force_pass uses the linked ones): no scatter and
+    /// no branch, so that the compiler vectorizes it; the same operations in the same
+    /// order as the scalar form, so the results are bit for bit those of one loop.
+    template <bool current_areas, bool damping>
+    DEM_VECTOR_CLONES void pair_forces(const PairForceArrays &a, std::size_t np, double ratio,
+                                       double dt)
+    {
+      const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
+      const double *__restrict nxa = a.nx, *__restrict nya = a.ny;
+      const double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji;
+      const double *__restrict tij = a.t_ij, *__restrict tji = a.t_ji;
+      const double *__restrict area0 = a.area0, *__restrict weight = a.weight;
+      const double *__restrict qij = a.q_ij, *__restrict qji = a.q_ji, *__restrict pc = a.pc;
+      const double *__restrict jr = a.jr, *__restrict vx = a.vx, *__restrict vy = a.vy,
+                               *__restrict om = a.omega;
+      double *__restrict fxo = a.fx, *__restrict fyo = a.fy, *__restrict tqa = a.tq_a,
+                         *__restrict tqb = a.tq_b, *__restrict dwo = a.damping_work;
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < np; ++k)
+      {
+        const int ea = pi[k], eb = pj[k];
+        const double nx = nxa[k], ny = nya[k];
+        double area = area0[k] * weight[k];
+        if constexpr (current_areas)
+          area *= 0.5 * (jr[ea] / qij[k] + jr[eb] / qji[k]);
+        const double sig = 0.5 * (sij[k] + sji[k]) * area, tau = 0.5 * (tij[k] + tji[k]) * area;
+        double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
+        double tq = tau;
+        if constexpr (damping)
+        {
+          const double cd = ratio * pc[k];
+          const double rvx = vx[eb] - vx[ea], rvy = vy[eb] - vy[ea];
+          const double vn = rvx * nx + rvy * ny;
+          const double vt = -rvx * ny + rvy * nx - (qij[k] * om[ea] + qji[k] * om[eb]);
+          fx += cd * (vn * nx - vt * ny);
+          fy += cd * (vn * ny + vt * nx);
+          tq += cd * vt;
+          dwo[k] = cd * (vn * vn + vt * vt) * dt;
+        }
+        fxo[k] = fx, fyo[k] = fy;
+        tqa[k] = qij[k] * tq, tqb[k] = qji[k] * tq;
+      }
+    }
+  } // namespace
+
+  // Per chunk of pairs: (1) the return maps on the sides of the mapped linked pairs,
+  // (2) the forces of all pairs of the chunk, vectorized (pair_forces; only the linked
+  // ones are used), (3) in pair order, as one loop did: the forces and the energies
+  // of the linked pairs, and the other pairs (contacts, welding and breaking pairs,
+  // interaction.cc), so every sum is added in the order it was before.
   void System::correction_force_pass()
   {
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
-    for (std::size_t k = 0; k < np; ++k)
+    const bool areas = current_areas(), damping = prm.damping_ratio > 0.0;
+    // 2 kB of flags and 7 x 2 kB of forces and energies on the stack, in L1
+    constexpr std::size_t chunk = 256;
+    std::uint8_t kind[chunk]; // 0 other, 1 linked, 2 linked and mapped, 3 ... and breaking
+    double fxc[chunk], fyc[chunk], tqac[chunk], tqbc[chunk], dwc[chunk], plc[chunk];
+    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
     {
-      if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+      const std::size_t m = std::min(chunk, np - k0);
+      // 1. the mapped linked pairs' sides
+      for (std::size_t o = 0; o < m; ++o)
       {
-        interaction_pair(k); // contacts, welding and breaking pairs (interaction.cc)
-        continue;
-      }
-      const int a = p.i[k], b = p.j[k];
-      const double nx = p.nx[k], ny = p.ny[k];
-      double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-      const bool mapped =
-          map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
-      // most pairs in most steps have the identity map at both ends: their sides stay
-      // as they are, with no plastic work (correct_side would add +0 to the
-      // non-negative w), and only the force below is left
-      if (mapped)
-      {
+        const std::size_t k = k0 + o;
+        if (p.stage[k] != static_cast<std::uint8_t>(PairStage::linked))
+        {
+          kind[o] = 0;
+          continue;
+        }
+        const int a = p.i[k], b = p.j[k];
+        // most pairs in most steps have the identity map at both ends: their sides stay
+        // as they are, with no plastic work (correct_side would add +0 to the
+        // non-negative w), and only the force is left
+        if (!(map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0))
+        {
+          kind[o] = 1;
+          continue;
+        }
+        const double nx = p.nx[k], ny = p.ny[k];
+        double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
         const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]);
         const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
         p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
@@ -1086,19 +1161,56 @@ namespace dem
         // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
         // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
         // at 2.28 % without and 0.30 % with it (5.24 % before either change).
-        // (all per reference volume, times the J of the pair's forces)
-        energy.plastic +=
-            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
+        // (all per reference volume, times the J of the pair's forces; added to
+        // energy.plastic in step 3, in pair order)
+        plc[o] = pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                              pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                                 p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                              aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
         p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
-        if (ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
-            !(e.no_fracture[a] | e.no_fracture[b]))
-          onset_events_.push_back(k); // Eq. 6: breaking begins (apply_bond_events)
+        // Eq. 6: breaking begins (apply_bond_events)
+        kind[o] = ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
+                          !(e.no_fracture[a] | e.no_fracture[b])
+                      ? 3
+                      : 2;
       }
-      const double area = face_area(k, p.weight[k]);
-      apply_pair_force(k, 0.5 * (sa + sb) * area, 0.5 * (ta + tb) * area, true);
+      // 2. the forces of the chunk's pairs
+      const PairForceArrays f{p.i.data() + k0,     p.j.data() + k0,     p.nx.data() + k0,
+                              p.ny.data() + k0,    p.s_ij.data() + k0,  p.s_ji.data() + k0,
+                              p.t_ij.data() + k0,  p.t_ji.data() + k0,  p.area0.data() + k0,
+                              p.weight.data() + k0, p.q_ij.data() + k0, p.q_ji.data() + k0,
+                              pc_.data() + k0,     jr_.data(),          e.vx.data(),
+                              e.vy.data(),         e.omega.data(),      fxc,
+                              fyc,                 tqac,                tqbc,
+                              dwc};
+      const double ratio = prm.damping_ratio;
+      if (areas)
+        damping ? pair_forces<true, true>(f, m, ratio, dt_) : pair_forces<true, false>(f, m, ratio, dt_);
+      else
+        damping ? pair_forces<false, true>(f, m, ratio, dt_)
+                : pair_forces<false, false>(f, m, ratio, dt_);
+      // 3. in pair order: the sums
+      for (std::size_t o = 0; o < m; ++o)
+      {
+        const std::size_t k = k0 + o;
+        if (kind[o] == 0)
+        {
+          interaction_pair(k);
+          continue;
+        }
+        if (kind[o] >= 2)
+        {
+          energy.plastic += plc[o];
+          if (kind[o] == 3)
+            onset_events_.push_back(k);
+        }
+        const int a = p.i[k], b = p.j[k];
+        if (damping)
+          energy.damping += dwc[o];
+        e.fx[a] += fxc[o], e.fy[a] += fyc[o], e.fx[b] -= fxc[o], e.fy[b] -= fyc[o];
+        e.torque[a] += tqac[o];
+        e.torque[b] += tqbc[o];
+      }
     }
     // Handshake weights (coupling/handshake.h): the element's volumetric part P
     // is energy of the element, booked at the element's weight (elastic_energy),
