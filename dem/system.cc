@@ -4,6 +4,7 @@
 #include "fabric.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -165,6 +166,7 @@ namespace dem
     for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
+    acc_b_.assign(n, LeastSquaresSums{});
     for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
@@ -394,6 +396,7 @@ namespace dem
   {
     const std::size_t n = e.size();
     std::fill_n(acc_.begin(), n, ElementAccumulators{});
+    std::fill_n(acc_b_.begin(), n, LeastSquaresSums{});
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
     const std::size_t np = p.size();
@@ -484,8 +487,8 @@ namespace dem
         acc_[b].a += wb * eps;
         const double X = p.xref[k], Y = p.yref[k], rx = rxc[o], ry = ryc[o];
         const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
-        acc_[a].bxx += bxx, acc_[a].bxy += bxy, acc_[a].byx += byx, acc_[a].byy += byy;
-        acc_[b].bxx += bxx, acc_[b].bxy += bxy, acc_[b].byx += byx, acc_[b].byy += byy;
+        acc_b_[a].bxx += bxx, acc_b_[a].bxy += bxy, acc_b_[a].byx += byx, acc_b_[a].byy += byy;
+        acc_b_[b].bxx += bxx, acc_b_[b].bxy += bxy, acc_b_[b].byx += byx, acc_b_[b].byy += byy;
       }
     }
   }
@@ -601,7 +604,7 @@ namespace dem
       // with a welded seventh pair keeps the pair-based closure there
       if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && det_r > 0.0)
       {
-        const double det_b = acc_[k].bxx * acc_[k].byy - acc_[k].bxy * acc_[k].byx;
+        const double det_b = acc_b_[k].bxx * acc_b_[k].byy - acc_b_[k].bxy * acc_b_[k].byx;
         lnj = std::log(det_b / det_r);
         measure = VolumeMeasure::least_squares;
       }
@@ -803,7 +806,7 @@ namespace dem
   void System::reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const
   {
     ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
-    rotate_reference_fabric(ga, gb, gc, acc_[k].bxx, acc_[k].bxy, acc_[k].byx, acc_[k].byy);
+    rotate_reference_fabric(ga, gb, gc, acc_b_[k].bxx, acc_b_[k].bxy, acc_b_[k].byx, acc_b_[k].byy);
   }
 
   // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference
@@ -827,152 +830,266 @@ namespace dem
     }
   }
 
+  // The trial of return_pass for the elements element_trials does not take: the
+  // reference fabric turned with the element, the pseudo-inverse, the guard. False
+  // for an element with no fabric (its stress is zero; no return).
+  bool System::return_trial_slow(std::size_t k, double &Pxx, double &Pyy, double &Pxy)
+  {
+    double ga, gb, gc;
+    reference_fabric(k, ga, gb, gc);
+    const double fa = ga + cgxx_[k], fb = gb + cgxy_[k], fc = gc + cgyy_[k];
+    if (fa + fc <= 0.0)
+    {
+      e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
+      tsxx_[k] = tsyy_[k] = tsxy_[k] = 0.0;
+      tszz_[k] = e.szz[k];
+      return false;
+    }
+    // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped):
+    // the reference fabric of the lattice pairs plus the current one of the contacts
+    Sym2 inv = fabric_pseudo_inverse(fa, fb, fc);
+    // Guard (2026-12-12): G holds reference normals, the tractions S and the fabric F
+    // current ones. An element with few links that is strongly distorted (debris)
+    // can get G^-1 F far from a projection: a uniform side shift comes back
+    // amplified, and the plane-stress re-anchor of P at (lambda / K) sigma_m then
+    // feeds P back into itself (x8 a step to 4e11 Pa in a sliding run before the
+    // rotation above and this guard, docs/sliding.md). Where G^-1 F amplifies by
+    // more than shift_gain_limit the current fabric F is inverted instead (F^+ F is
+    // a projection). F for every element fails the large-strain isochoric tests
+    // (spurious sigma_m of 5.8 sigma_y in plane strain), so G stays the default.
+    if (shift_gain(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy) > shift_gain_limit)
+    {
+      inv = fabric_pseudo_inverse(acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
+      ++fabric_fallbacks;
+    }
+    const double ixx = inv.xx, ixy = inv.xy, iyy = inv.yy;
+    const double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
+    const double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
+    const double sxy =
+        0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
+    tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = e.szz[k];
+    // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
+    // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
+    const Sym2 P = shift_response(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
+    Pxx = P.xx, Pyy = P.yy, Pxy = P.xy;
+    return true;
+  }
+
+  // The radial return of element k from its trial (tsxx_ ...; P = G^-1 F, seq0 the
+  // trial sigma_eq), the map of its sides, and its stress.
+  void System::return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0)
+  {
+    const MaterialConstants &c = mc_;
+    const double tol = prm.plane_stress_tolerance * material.yield_stress;
+    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
+    double sxx = tsxx_[k], syy = tsyy_[k], sxy = tsxy_[k], szz = tszz_[k];
+    if (material.plasticity && !e.elastic[k])
+    {
+      double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;
+      for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)
+      {
+        // the first pass takes the trial sigma_eq computed with the trial
+        const double seq = pass == 0 ? seq0 : von_mises(sxx, syy, sxy, szz);
+        const double sy = curve_.stress(ep);
+        bool yielded = false;
+        if (seq > sy)
+        {
+          // linear hardening: exact; tables: Newton on sigma_eq - 3G dep = sigma_y(ep + dep)
+          double dep = (seq - sy) / (3.0 * c.G + curve_.slope(ep));
+          for (int it = 0; it < 20; ++it)
+          {
+            const double res = seq - 3.0 * c.G * dep - curve_.stress(ep + dep);
+            if (std::abs(res) < 1e-12 * sy)
+              break;
+            dep += res / (3.0 * c.G + curve_.slope(ep + dep));
+          }
+          const double sy1 = curve_.stress(ep + dep);
+          const double M = sy1 / seq;
+          const double sm = (sxx + syy + szz) / 3.0;
+          e.w_plastic[k] += 0.5 * (sy + sy1) * dep;
+          e.eps_zz_p[k] += dep * 1.5 * (szz - sm) / seq;
+          ep += dep;
+          const double shift = sm * (1.0 - M);
+          a = shift + M * a;
+          b *= M;
+          sxx = shift * Pxx + M * sxx;
+          syy = shift * Pyy + M * syy;
+          sxy = shift * Pxy + M * sxy;
+          szz = sm + M * (szz - sm);
+          yielded = true;
+        }
+        if (!plane_stress || std::abs(szz) <= tol)
+          break;
+        if (!yielded && pass > 0)
+          break;
+        // out-of-plane elastic correction: d eps_zz = -sigma_zz / (lambda + 2G)
+        const double dez = -szz / (c.lambda + 2.0 * c.G);
+        const double add = c.lambda * dez;
+        a += add;
+        padd += add; // an elastic eps_zz change: the volumetric part P moves with it
+        sxx += add * Pxx;
+        syy += add * Pyy;
+        sxy += add * Pxy;
+        szz = 0.0;
+      }
+      if (plane_stress)
+        szz = 0.0;
+      e.eps_p[k] = ep;
+      map_a_[k] = a;
+      map_b_[k] = b;
+      lat_trace_[k] = a * lat_f_[k] + b * lat_tr_[k]; // the map acts on the lattice sides too
+      if (a != 0.0 || b != 1.0)
+      {
+        // dissipation = drop of elastic_energy() under the maps: the element terms
+        // here, the pair springs in correction_force_pass
+        // the radial return is isochoric: in plane strain it leaves the volumetric
+        // part P = lambda tr(eps_e) of the sides alone and scales their spring parts;
+        // in plane stress the trial carries the plastic area change into P and the
+        // sigma_zz correction takes part of it back, so P is re-anchored at its
+        // continuum value (lambda / K) sigma_m
+        const double p0 = e.p_side[k];
+        // elements not measured by the least-squares fit of a full neighbourhood
+        // (free faces, corners, debris) re-anchor too in plane strain: their
+        // measures are not affine under non-affine plastic flow, and keeping P let
+        // it ratchet to -4.9 GPa against sigma_m = -0.65 GPa on debris in the
+        // sliding scene
+        // Least-squares elements keep P, unless it has come loose from the mean
+        // stress by more than half the initial yield stress (2026-12-13): under
+        // strongly non-affine flow of a full neighbourhood (welds that do not break,
+        // pairs stretched to 2x at W_fract = 4 x 141 MJ/m^3, plane strain) P
+        // ratcheted to -21 GPa against sigma_m = -0.5 GPa while the side springs
+        // carried the difference, and the elastic energy of that split grew to 64 %
+        // of the work (balance error 63 %). No element of the tension, shear and
+        // free-face tests reaches the bound (their printouts are unchanged by it)
+        const double p_anchor = c.lambda / c.K * (sxx + syy + szz) / 3.0;
+        const bool reanchor =
+            plane_stress ||
+            e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares) ||
+            std::abs(p0 + padd - p_anchor) > 0.5 * material.yield_stress;
+        const double p1 = reanchor ? p_anchor : p0 + padd;
+        energy.plastic +=
+            e.volume0[k] * element_j(k) *
+            (volumetric_energy_density(k, p0, tszz_[k]) - volumetric_energy_density(k, p1, szz));
+        e.p_side[k] = p1;
+      }
+    }
+    e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
+  }
+
+  namespace
+  {
+    /// Inputs and outputs of element_trials (element arrays from the chunk's first
+    /// element; acc the chunk's ElementAccumulators as doubles, stride acc_stride)
+    struct ElementTrialArrays
+    {
+      const double *gxx, *gxy, *gyy, *cgxx, *cgxy, *cgyy, *acc, *szz;
+      double *tsxx, *tsyy, *tsxy, *tszz, *pxx, *pyy, *pxy, *seq;
+      double *fast;
+    };
+    /// Offsets in System::ElementAccumulators (checked in return_pass)
+    constexpr std::size_t acc_stride = 8, acc_fxx = 1, acc_fxy = 2, acc_fyy = 3, acc_sxx = 4,
+                          acc_sxy = 5, acc_syx = 6, acc_syy = 7;
+
+    /// The common case of return_pass's trial for n elements, vectorized: an isotropic
+    /// reference fabric (rotate_reference_fabric leaves it), a fabric with both
+    /// eigenvalues above the cut-off (fabric_pseudo_inverse is the inverse) and a
+    /// shift gain within the limit. fast[k] says whether element k is such a case;
+    /// only then are its outputs those of the scalar form (the same operations in
+    /// the same order, so bit for bit). The others take the scalar path.
+    DEM_VECTOR_CLONES void element_trials(const ElementTrialArrays &t, std::size_t n)
+    {
+      const double *__restrict gxx = t.gxx, *__restrict gxy = t.gxy, *__restrict gyy = t.gyy;
+      const double *__restrict cgxx = t.cgxx, *__restrict cgxy = t.cgxy, *__restrict cgyy = t.cgyy;
+      const double *__restrict acc = t.acc, *__restrict szzi = t.szz;
+      double *__restrict tsxx = t.tsxx, *__restrict tsyy = t.tsyy, *__restrict tsxy = t.tsxy,
+                         *__restrict tszz = t.tszz;
+      double *__restrict pxxo = t.pxx, *__restrict pyyo = t.pyy, *__restrict pxyo = t.pxy,
+                         *__restrict seqo = t.seq;
+      double *__restrict fast = t.fast;
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        const double ga = gxx[k], gb = gxy[k], gc = gyy[k];
+        const bool iso = std::abs(ga - gc) + std::abs(gb) <= 1e-12 * (std::abs(ga) + std::abs(gc));
+        const double fa = ga + cgxx[k], fb = gb + cgxy[k], fc = gc + cgyy[k];
+        // fabric_pseudo_inverse, the branch of both eigenvalues above the cut-off
+        const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
+        const double l2 = 0.5 * tr - df;
+        const double det = fa * fc - fb * fb;
+        const double ixx = fc / det, ixy = -fb / det, iyy = fa / det;
+        const double *s = acc + acc_stride * k;
+        const double Fxx = s[acc_fxx], Fxy = s[acc_fxy], Fyy = s[acc_fyy];
+        // shift_response and shift_gain
+        const double Pxx = ixx * Fxx + ixy * Fxy, Pyy = ixy * Fxy + iyy * Fyy;
+        const double Pxy = 0.5 * ((ixx * Fxy + ixy * Fyy) + (ixy * Fxx + iyy * Fxy));
+        const double gain =
+            0.5 * (Pxx + Pyy) + std::sqrt(0.25 * (Pxx - Pyy) * (Pxx - Pyy) + Pxy * Pxy);
+        // (a double 0 / 1 from one & of the bools: GCC 12 vectorizes this form, not a
+        // byte store nor a product of casts)
+        fast[k] = static_cast<double>(iso & (tr > 0.0) & (l2 > fabric_eigenvalue_cutoff) &
+                                      !(gain > shift_gain_limit));
+        const double Sxx = s[acc_sxx], Sxy = s[acc_sxy], Syx = s[acc_syx], Syy = s[acc_syy];
+        const double sxx = ixx * Sxx + ixy * Syx;
+        const double syy = ixy * Sxy + iyy * Syy;
+        const double sxy = 0.5 * ((ixx * Sxy + ixy * Syy) + (ixy * Sxx + iyy * Syx));
+        const double szz = szzi[k];
+        tsxx[k] = sxx, tsyy[k] = syy, tsxy[k] = sxy, tszz[k] = szz;
+        pxxo[k] = Pxx, pyyo[k] = Pyy, pxyo[k] = Pxy;
+        seqo[k] = von_mises(sxx, syy, sxy, szz);
+      }
+    }
+  } // namespace
+
   // Element stress sigma_hat = F^-1 S (exact for uniform tractions with any fabric)
   // and the Wilkins radial return (Eq. 3). The correction of each element is kept
   // as one affine map of its sides, sigma <- a + b sigma, tau <- b tau, which scales
   // the deviator of sigma_hat by M and keeps the mean stress. Plane stress: an
   // elastic out-of-plane correction restores sigma_zz = 0 after each return.
+  // In chunks of 256 elements: the trial of the common case vectorized
+  // (element_trials), then per element the other cases' trial (return_trial_slow)
+  // and the return (return_element).
   void System::return_pass()
   {
-    const MaterialConstants &c = mc_;
-    const double tol = prm.plane_stress_tolerance * material.yield_stress;
-    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
+    static_assert(sizeof(ElementAccumulators) == acc_stride * sizeof(double) &&
+                      offsetof(ElementAccumulators, fxx) == acc_fxx * sizeof(double) &&
+                      offsetof(ElementAccumulators, fxy) == acc_fxy * sizeof(double) &&
+                      offsetof(ElementAccumulators, fyy) == acc_fyy * sizeof(double) &&
+                      offsetof(ElementAccumulators, sxx) == acc_sxx * sizeof(double) &&
+                      offsetof(ElementAccumulators, sxy) == acc_sxy * sizeof(double) &&
+                      offsetof(ElementAccumulators, syx) == acc_syx * sizeof(double) &&
+                      offsetof(ElementAccumulators, syy) == acc_syy * sizeof(double),
+                  "element_trials reads ElementAccumulators as doubles");
     const std::size_t n = e.size();
-    for (std::size_t k = 0; k < n; ++k)
+    std::copy_n(lat_tr_.begin(), n, lat_trace_.begin());
+    std::copy_n(e.p_side.begin(), n, p_trial_.begin());
+    std::fill_n(map_a_.begin(), n, 0.0);
+    std::fill_n(map_b_.begin(), n, 1.0);
+    constexpr std::size_t chunk = 256;
+    double pxx[chunk], pyy[chunk], pxy[chunk], seq[chunk], fast[chunk];
+    for (std::size_t k0 = 0; k0 < n; k0 += chunk)
     {
-      map_a_[k] = 0.0;
-      map_b_[k] = 1.0;
-      lat_trace_[k] = lat_tr_[k];
-      p_trial_[k] = e.p_side[k];
-      double ga, gb, gc;
-      reference_fabric(k, ga, gb, gc);
-      const double fa = ga + cgxx_[k], fb = gb + cgxy_[k], fc = gc + cgyy_[k];
-      if (fa + fc <= 0.0)
+      const std::size_t m = std::min(chunk, n - k0);
+      const ElementTrialArrays t{gxx_.data() + k0,  gxy_.data() + k0,  gyy_.data() + k0,
+                                 cgxx_.data() + k0, cgxy_.data() + k0, cgyy_.data() + k0,
+                                 &acc_[k0].a,       e.szz.data() + k0, tsxx_.data() + k0,
+                                 tsyy_.data() + k0, tsxy_.data() + k0, tszz_.data() + k0,
+                                 pxx,               pyy,               pxy,
+                                 seq,               fast};
+      element_trials(t, m);
+      for (std::size_t o = 0; o < m; ++o)
       {
-        e.sxx[k] = e.syy[k] = e.sxy[k] = 0.0;
-        tsxx_[k] = tsyy_[k] = tsxy_[k] = 0.0;
-        tszz_[k] = e.szz[k];
-        continue;
-      }
-      // pseudo-inverse of the symmetric fabric tensor (eigenvalues below 0.1 dropped):
-      // the reference fabric of the lattice pairs plus the current one of the contacts
-      Sym2 inv = fabric_pseudo_inverse(fa, fb, fc);
-      // Guard (2026-12-12): G holds reference normals, the tractions S and the fabric F
-      // current ones. An element with few links that is strongly distorted (debris)
-      // can get G^-1 F far from a projection: a uniform side shift comes back
-      // amplified, and the plane-stress re-anchor of P at (lambda / K) sigma_m then
-      // feeds P back into itself (x8 a step to 4e11 Pa in a sliding run before the
-      // rotation above and this guard, docs/sliding.md). Where G^-1 F amplifies by
-      // more than shift_gain_limit the current fabric F is inverted instead (F^+ F is
-      // a projection). F for every element fails the large-strain isochoric tests
-      // (spurious sigma_m of 5.8 sigma_y in plane strain), so G stays the default.
-      if (shift_gain(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy) > shift_gain_limit)
-      {
-        inv = fabric_pseudo_inverse(acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
-        ++fabric_fallbacks;
-      }
-      const double ixx = inv.xx, ixy = inv.xy, iyy = inv.yy;
-      double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
-      double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
-      double sxy =
-          0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
-      double szz = e.szz[k];
-      tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = szz;
-      // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
-      // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
-      const Sym2 P = shift_response(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
-      const double Pxx = P.xx, Pyy = P.yy, Pxy = P.xy;
-      if (material.plasticity && !e.elastic[k])
-      {
-        double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;
-        for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)
+        const std::size_t k = k0 + o;
+        if (fast[o] != 0.0)
+          return_element(k, pxx[o], pyy[o], pxy[o], seq[o]);
+        else
         {
-          const double seq = von_mises(sxx, syy, sxy, szz);
-          const double sy = curve_.stress(ep);
-          bool yielded = false;
-          if (seq > sy)
-          {
-            // linear hardening: exact; tables: Newton on sigma_eq - 3G dep = sigma_y(ep + dep)
-            double dep = (seq - sy) / (3.0 * c.G + curve_.slope(ep));
-            for (int it = 0; it < 20; ++it)
-            {
-              const double res = seq - 3.0 * c.G * dep - curve_.stress(ep + dep);
-              if (std::abs(res) < 1e-12 * sy)
-                break;
-              dep += res / (3.0 * c.G + curve_.slope(ep + dep));
-            }
-            const double sy1 = curve_.stress(ep + dep);
-            const double M = sy1 / seq;
-            const double sm = (sxx + syy + szz) / 3.0;
-            e.w_plastic[k] += 0.5 * (sy + sy1) * dep;
-            e.eps_zz_p[k] += dep * 1.5 * (szz - sm) / seq;
-            ep += dep;
-            const double shift = sm * (1.0 - M);
-            a = shift + M * a;
-            b *= M;
-            sxx = shift * Pxx + M * sxx;
-            syy = shift * Pyy + M * syy;
-            sxy = shift * Pxy + M * sxy;
-            szz = sm + M * (szz - sm);
-            yielded = true;
-          }
-          if (!plane_stress || std::abs(szz) <= tol)
-            break;
-          if (!yielded && pass > 0)
-            break;
-          // out-of-plane elastic correction: d eps_zz = -sigma_zz / (lambda + 2G)
-          const double dez = -szz / (c.lambda + 2.0 * c.G);
-          const double add = c.lambda * dez;
-          a += add;
-          padd += add; // an elastic eps_zz change: the volumetric part P moves with it
-          sxx += add * Pxx;
-          syy += add * Pyy;
-          sxy += add * Pxy;
-          szz = 0.0;
-        }
-        if (plane_stress)
-          szz = 0.0;
-        e.eps_p[k] = ep;
-        map_a_[k] = a;
-        map_b_[k] = b;
-        lat_trace_[k] = a * lat_f_[k] + b * lat_tr_[k]; // the map acts on the lattice sides too
-        if (a != 0.0 || b != 1.0)
-        {
-          // dissipation = drop of elastic_energy() under the maps: the element terms
-          // here, the pair springs in correction_force_pass
-          // the radial return is isochoric: in plane strain it leaves the volumetric
-          // part P = lambda tr(eps_e) of the sides alone and scales their spring parts;
-          // in plane stress the trial carries the plastic area change into P and the
-          // sigma_zz correction takes part of it back, so P is re-anchored at its
-          // continuum value (lambda / K) sigma_m
-          const double p0 = e.p_side[k];
-          // elements not measured by the least-squares fit of a full neighbourhood
-          // (free faces, corners, debris) re-anchor too in plane strain: their
-          // measures are not affine under non-affine plastic flow, and keeping P let
-          // it ratchet to -4.9 GPa against sigma_m = -0.65 GPa on debris in the
-          // sliding scene
-          // Least-squares elements keep P, unless it has come loose from the mean
-          // stress by more than half the initial yield stress (2026-12-13): under
-          // strongly non-affine flow of a full neighbourhood (welds that do not break,
-          // pairs stretched to 2x at W_fract = 4 x 141 MJ/m^3, plane strain) P
-          // ratcheted to -21 GPa against sigma_m = -0.5 GPa while the side springs
-          // carried the difference, and the elastic energy of that split grew to 64 %
-          // of the work (balance error 63 %). No element of the tension, shear and
-          // free-face tests reaches the bound (their printouts are unchanged by it)
-          const double p_anchor = c.lambda / c.K * (sxx + syy + szz) / 3.0;
-          const bool reanchor =
-              plane_stress ||
-              e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares) ||
-              std::abs(p0 + padd - p_anchor) > 0.5 * material.yield_stress;
-          const double p1 = reanchor ? p_anchor : p0 + padd;
-          energy.plastic +=
-              e.volume0[k] * element_j(k) *
-              (volumetric_energy_density(k, p0, tszz_[k]) - volumetric_energy_density(k, p1, szz));
-          e.p_side[k] = p1;
+          double Pxx, Pyy, Pxy;
+          if (return_trial_slow(k, Pxx, Pyy, Pxy))
+            return_element(k, Pxx, Pyy, Pxy, von_mises(tsxx_[k], tsyy_[k], tsxy_[k], tszz_[k]));
         }
       }
-      e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
     }
+    const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
     if (prm.face_area == FaceArea::current)
       for (std::size_t k = 0; k < n; ++k)
       {

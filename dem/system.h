@@ -195,6 +195,8 @@ namespace dem
     void split_pass();
     void lattice_traces();
     void return_pass();
+    bool return_trial_slow(std::size_t k, double &Pxx, double &Pyy, double &Pxy);
+    void return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0);
     void correction_force_pass();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
     /// FaceArea::current and the J R of the elements computed (the return pass)
@@ -260,10 +262,11 @@ namespace dem
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
     // strain)
-    struct ElementAccumulators
+    // (one cache line per element; the least-squares sums apart, in acc_b_: 12 doubles
+    // a stride GCC 12 does not vectorize the return pass's trial over, 2026-12-13)
+    struct alignas(64) ElementAccumulators
     {
       double a = 0, fxx = 0, fxy = 0, fyy = 0;   // pair-based trace A, current fabric F
-      double bxx = 0, bxy = 0, byx = 0, byy = 0; // sum x (x) X (least squares)
       double sxx = 0, sxy = 0, syx = 0, syy = 0; // Eq. 1 tensor S (trial, then final)
       /// w n (x) T of one side, T = sigma n + tau t, t = (-ny, nx) (Eq. 1)
       void add_traction(double w, double nx, double ny, double sig, double tau)
@@ -278,6 +281,11 @@ namespace dem
       }
     };
     std::vector<ElementAccumulators> acc_;
+    struct LeastSquaresSums
+    {
+      double bxx = 0, bxy = 0, byx = 0, byy = 0; // sum x (x) X (least squares)
+    };
+    std::vector<LeastSquaresSums> acc_b_;
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, map_a_, map_b_, jr_, p_trial_;

@@ -30,7 +30,12 @@ done
 set +e
 "$app" "$prm" "${small[@]}" --set "Model/Model=pure DEM" --set "Output/Directory=$out/term" > "$out/term.log" 2>&1 &
 pid=$!
-sleep 2.5
+# the signal goes as soon as the time loop runs (its first progress line, 0 %): a
+# fixed sleep raced the run, which takes under 2 s here since 2026-12-13
+for _ in $(seq 600); do
+  grep -q "^ *0.0 %" "$out/term.log" 2>/dev/null && break
+  sleep 0.05
+done
 kill -TERM $pid
 wait $pid
 rc=$?
