@@ -587,7 +587,7 @@ namespace dem
   //    or the least-squares volume there pump energy);
   //  - otherwise, and on the step the measure changes: the pair-based closure
   //    A / (3 - D (f + c)), which has an energy potential.
-  void System::volume_closure_pass()
+  __attribute__((flatten)) void System::volume_closure_pass()
   {
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
@@ -877,7 +877,7 @@ namespace dem
 
   // The radial return of element k from its trial (tsxx_ ...; P = G^-1 F, seq0 the
   // trial sigma_eq), the map of its sides, and its stress.
-  void System::return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0)
+  __attribute__((flatten)) void System::return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0)
   {
     const MaterialConstants &c = mc_;
     const double tol = prm.plane_stress_tolerance * material.yield_stress;
@@ -1224,7 +1224,10 @@ namespace dem
   // ones are used), (3) in pair order, as one loop did: the forces and the energies
   // of the linked pairs, and the other pairs (contacts, welding and breaking pairs,
   // interaction.cc), so every sum is added in the order it was before.
-  void System::correction_force_pass()
+  // (flatten: pair_spring_energy, correct_side, face_area and pair_j inlined, so that
+  // the three spring energies of a mapped pair share their loads; callgrind
+  // bench_dem_lattice 96 20: -4 % instructions, bit for bit)
+  __attribute__((flatten)) void System::correction_force_pass()
   {
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
