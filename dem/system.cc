@@ -4,8 +4,8 @@
 #include "fabric.h"
 
 #include <algorithm>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -877,7 +877,8 @@ namespace dem
 
   // The radial return of element k from its trial (tsxx_ ...; P = G^-1 F, seq0 the
   // trial sigma_eq), the map of its sides, and its stress.
-  __attribute__((flatten)) void System::return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0)
+  __attribute__((flatten)) void System::return_element(std::size_t k, double Pxx, double Pyy,
+                                                       double Pxy, double seq0)
   {
     const MaterialConstants &c = mc_;
     const double tol = prm.plane_stress_tolerance * material.yield_stress;
@@ -888,7 +889,7 @@ namespace dem
       double a = 0.0, b = 1.0, ep = e.eps_p[k], padd = 0.0;
       for (unsigned int pass = 0; pass < prm.plane_stress_passes; ++pass)
       {
-        // the first pass takes the trial sigma_eq computed with the trial
+        // pass 0: the trial sigma_eq, computed with the trial
         const double seq = pass == 0 ? seq0 : von_mises(sxx, syy, sxy, szz);
         const double sy = curve_.stress(ep);
         bool yielded = false;
@@ -1069,12 +1070,23 @@ namespace dem
     for (std::size_t k0 = 0; k0 < n; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, n - k0);
-      const ElementTrialArrays t{gxx_.data() + k0,  gxy_.data() + k0,  gyy_.data() + k0,
-                                 cgxx_.data() + k0, cgxy_.data() + k0, cgyy_.data() + k0,
-                                 &acc_[k0].a,       e.szz.data() + k0, tsxx_.data() + k0,
-                                 tsyy_.data() + k0, tsxy_.data() + k0, tszz_.data() + k0,
-                                 pxx,               pyy,               pxy,
-                                 seq,               fast};
+      const ElementTrialArrays t{gxx_.data() + k0,
+                                 gxy_.data() + k0,
+                                 gyy_.data() + k0,
+                                 cgxx_.data() + k0,
+                                 cgxy_.data() + k0,
+                                 cgyy_.data() + k0,
+                                 &acc_[k0].a,
+                                 e.szz.data() + k0,
+                                 tsxx_.data() + k0,
+                                 tsyy_.data() + k0,
+                                 tsxy_.data() + k0,
+                                 tszz_.data() + k0,
+                                 pxx,
+                                 pyy,
+                                 pxy,
+                                 seq,
+                                 fast};
       element_trials(t, m);
       for (std::size_t o = 0; o < m; ++o)
       {
@@ -1283,10 +1295,11 @@ namespace dem
         // at 2.28 % without and 0.30 % with it (5.24 % before either change).
         // (all per reference volume, times the J of the pair's forces; added to
         // energy.plastic in step 3, in pair order)
-        plc[o] = pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
-                              pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                                 p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
-                              aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
+        plc[o] =
+            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
+                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
         p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
         // Eq. 6: breaking begins (apply_bond_events)
         kind[o] = ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
@@ -1295,17 +1308,32 @@ namespace dem
                       : 2;
       }
       // 2. the forces of the chunk's pairs
-      const PairForceArrays f{p.i.data() + k0,     p.j.data() + k0,     p.nx.data() + k0,
-                              p.ny.data() + k0,    p.s_ij.data() + k0,  p.s_ji.data() + k0,
-                              p.t_ij.data() + k0,  p.t_ji.data() + k0,  p.area0.data() + k0,
-                              p.weight.data() + k0, p.q_ij.data() + k0, p.q_ji.data() + k0,
-                              pc_.data() + k0,     jr_.data(),          e.vx.data(),
-                              e.vy.data(),         e.omega.data(),      fxc,
-                              fyc,                 tqac,                tqbc,
+      const PairForceArrays f{p.i.data() + k0,
+                              p.j.data() + k0,
+                              p.nx.data() + k0,
+                              p.ny.data() + k0,
+                              p.s_ij.data() + k0,
+                              p.s_ji.data() + k0,
+                              p.t_ij.data() + k0,
+                              p.t_ji.data() + k0,
+                              p.area0.data() + k0,
+                              p.weight.data() + k0,
+                              p.q_ij.data() + k0,
+                              p.q_ji.data() + k0,
+                              pc_.data() + k0,
+                              jr_.data(),
+                              e.vx.data(),
+                              e.vy.data(),
+                              e.omega.data(),
+                              fxc,
+                              fyc,
+                              tqac,
+                              tqbc,
                               dwc};
       const double ratio = prm.damping_ratio;
       if (areas)
-        damping ? pair_forces<true, true>(f, m, ratio, dt_) : pair_forces<true, false>(f, m, ratio, dt_);
+        damping ? pair_forces<true, true>(f, m, ratio, dt_)
+                : pair_forces<true, false>(f, m, ratio, dt_);
       else
         damping ? pair_forces<false, true>(f, m, ratio, dt_)
                 : pair_forces<false, false>(f, m, ratio, dt_);
