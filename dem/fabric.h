@@ -26,19 +26,27 @@ namespace dem
   /// Pseudo-inverse of the symmetric fabric (a, b; b, c): the inverse if both
   /// eigenvalues exceed the cut-off, else the inverse on the larger eigenvector only,
   /// zero if neither does.
+  /// Eigenvalues l1 >= l2 of the symmetric fabric (a, b; b, c)
+  inline void fabric_eigenvalues(double a, double b, double c, double &l1, double &l2)
+  {
+    const double tr = a + c, df = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+    l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
+  }
+  /// Inverse of the symmetric fabric (a, b; b, c)
+  inline Sym2 fabric_inverse(double a, double b, double c)
+  {
+    const double det = a * c - b * b;
+    return Sym2{c / det, -b / det, a / det};
+  }
   inline Sym2 fabric_pseudo_inverse(double a, double b, double c)
   {
     Sym2 r;
     if (a + c <= 0.0)
       return r;
-    const double tr = a + c, df = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-    const double l1 = 0.5 * tr + df, l2 = 0.5 * tr - df;
+    double l1, l2;
+    fabric_eigenvalues(a, b, c, l1, l2);
     if (l2 > fabric_eigenvalue_cutoff)
-    {
-      const double det = a * c - b * b;
-      r.xx = c / det, r.xy = -b / det, r.yy = a / det;
-      return r;
-    }
+      return fabric_inverse(a, b, c);
     // keep only the eigenvector of l1
     double vx = b, vy = l1 - a;
     if (std::abs(vx) + std::abs(vy) < 1e-14 * (std::abs(l1) + 1e-300))
@@ -57,10 +65,15 @@ namespace dem
   /// R G R^T. For a rigid rotation B = R sum X (x) X, whose polar rotation is R
   /// exactly; the angle comes from (B_xx + B_yy, B_yx - B_xy) without trigonometry.
   /// An isotropic G (a full neighbourhood) is returned untouched.
+  /// Whether the fabric (a, b; b, c) is isotropic (to rounding): rotations leave it
+  inline bool isotropic_fabric(double a, double b, double c)
+  {
+    return std::abs(a - c) + std::abs(b) <= 1e-12 * (std::abs(a) + std::abs(c));
+  }
   inline void rotate_reference_fabric(double &a, double &b, double &c, double bxx, double bxy,
                                       double byx, double byy)
   {
-    if (std::abs(a - c) + std::abs(b) <= 1e-12 * (std::abs(a) + std::abs(c)))
+    if (isotropic_fabric(a, b, c))
       return;
     const double cs = bxx + byy, sn = byx - bxy, h = std::hypot(cs, sn);
     if (!(h > 0.0))
@@ -85,6 +98,15 @@ namespace dem
     return p;
   }
 
+  /// The recovered stress sym(inv . S) of the Eq. 1 tensor S = (sxx, sxy; syx, syy)
+  inline Sym2 recovered_stress(const Sym2 &inv, double sxx, double sxy, double syx, double syy)
+  {
+    Sym2 s;
+    s.xx = inv.xx * sxx + inv.xy * syx;
+    s.yy = inv.xy * sxy + inv.yy * syy;
+    s.xy = 0.5 * ((inv.xx * sxy + inv.xy * syy) + (inv.xy * sxx + inv.yy * syx));
+    return s;
+  }
   /// Largest eigenvalue of shift_response(inv, F): how much the recovery amplifies a
   /// uniform side shift.
   inline double shift_gain(const Sym2 &inv, double fxx, double fxy, double fyy)

@@ -69,6 +69,29 @@ namespace dem
       const double a = sxx - m, b = syy - m, z = szz - m;
       return std::sqrt(1.5 * (a * a + b * b + z * z + 2.0 * sxy * sxy));
     }
+
+    /// Force sigma n + tau t of a pair (areas included; on its j end, the opposite on
+    /// its i end), its torque factor tq (the ends' torques are q tq), and with damping
+    /// the pair damping at cd on the relative velocity rv (the tangential part, rv_t
+    /// minus the ends' spin, only if asked) and its work over dt. One form for
+    /// System::apply_pair_force and the vector loop pair_forces.
+    template <bool damping>
+    inline void pair_force_terms(double nx, double ny, double sig, double tau, double cd,
+                                 double rvx, double rvy, double spin, bool tangential, double dt,
+                                 double &fx, double &fy, double &tq, double &work)
+    {
+      fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
+      tq = tau;
+      if constexpr (damping)
+      {
+        const double vn = rvx * nx + rvy * ny;
+        const double vt = tangential ? -rvx * ny + rvy * nx - spin : 0.0;
+        fx += cd * (vn * nx - vt * ny);
+        fy += cd * (vn * ny + vt * nx);
+        tq += cd * vt;
+        work = cd * (vn * vn + vt * vt) * dt;
+      }
+    }
   } // namespace
 
   std::size_t System::add_group(const BoundaryGroup &g)
@@ -862,12 +885,8 @@ namespace dem
       inv = fabric_pseudo_inverse(acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
       ++fabric_fallbacks;
     }
-    const double ixx = inv.xx, ixy = inv.xy, iyy = inv.yy;
-    const double sxx = ixx * acc_[k].sxx + ixy * acc_[k].syx;
-    const double syy = ixy * acc_[k].sxy + iyy * acc_[k].syy;
-    const double sxy =
-        0.5 * ((ixx * acc_[k].sxy + ixy * acc_[k].syy) + (ixy * acc_[k].sxx + iyy * acc_[k].syx));
-    tsxx_[k] = sxx, tsyy_[k] = syy, tsxy_[k] = sxy, tszz_[k] = e.szz[k];
+    const Sym2 t = recovered_stress(inv, acc_[k].sxx, acc_[k].sxy, acc_[k].syx, acc_[k].syy);
+    tsxx_[k] = t.xx, tsyy_[k] = t.yy, tsxy_[k] = t.xy, tszz_[k] = e.szz[k];
     // what a uniform shift of the sides does to sigma_hat: P = G^-1 F (symmetrised;
     // tr P = 2 for a full neighbourhood, so the return keeps the mean stress)
     const Sym2 P = shift_response(inv, acc_[k].fxx, acc_[k].fxy, acc_[k].fyy);
@@ -1011,32 +1030,24 @@ namespace dem
       for (std::size_t k = 0; k < n; ++k)
       {
         const double ga = gxx[k], gb = gxy[k], gc = gyy[k];
-        const bool iso = std::abs(ga - gc) + std::abs(gb) <= 1e-12 * (std::abs(ga) + std::abs(gc));
+        const bool iso = isotropic_fabric(ga, gb, gc); // rotate_reference_fabric leaves it
         const double fa = ga + cgxx[k], fb = gb + cgxy[k], fc = gc + cgyy[k];
         // fabric_pseudo_inverse, the branch of both eigenvalues above the cut-off
-        const double tr = fa + fc, df = std::sqrt(0.25 * (fa - fc) * (fa - fc) + fb * fb);
-        const double l2 = 0.5 * tr - df;
-        const double det = fa * fc - fb * fb;
-        const double ixx = fc / det, ixy = -fb / det, iyy = fa / det;
+        double l1, l2;
+        fabric_eigenvalues(fa, fb, fc, l1, l2);
+        const Sym2 inv = fabric_inverse(fa, fb, fc);
         const double *s = acc + acc_stride * k;
-        const double Fxx = s[acc_fxx], Fxy = s[acc_fxy], Fyy = s[acc_fyy];
-        // shift_response and shift_gain
-        const double Pxx = ixx * Fxx + ixy * Fxy, Pyy = ixy * Fxy + iyy * Fyy;
-        const double Pxy = 0.5 * ((ixx * Fxy + ixy * Fyy) + (ixy * Fxx + iyy * Fxy));
-        const double gain =
-            0.5 * (Pxx + Pyy) + std::sqrt(0.25 * (Pxx - Pyy) * (Pxx - Pyy) + Pxy * Pxy);
+        const Sym2 P = shift_response(inv, s[acc_fxx], s[acc_fxy], s[acc_fyy]);
+        const double gain = shift_gain(inv, s[acc_fxx], s[acc_fxy], s[acc_fyy]);
         // (a double 0 / 1 from one & of the bools: GCC 12 vectorizes this form, not a
         // byte store nor a product of casts)
-        fast[k] = static_cast<double>(iso & (tr > 0.0) & (l2 > fabric_eigenvalue_cutoff) &
+        fast[k] = static_cast<double>(iso & (fa + fc > 0.0) & (l2 > fabric_eigenvalue_cutoff) &
                                       !(gain > shift_gain_limit));
-        const double Sxx = s[acc_sxx], Sxy = s[acc_sxy], Syx = s[acc_syx], Syy = s[acc_syy];
-        const double sxx = ixx * Sxx + ixy * Syx;
-        const double syy = ixy * Sxy + iyy * Syy;
-        const double sxy = 0.5 * ((ixx * Sxy + ixy * Syy) + (ixy * Sxx + iyy * Syx));
+        const Sym2 t = recovered_stress(inv, s[acc_sxx], s[acc_sxy], s[acc_syx], s[acc_syy]);
         const double szz = szzi[k];
-        tsxx[k] = sxx, tsyy[k] = syy, tsxy[k] = sxy, tszz[k] = szz;
-        pxxo[k] = Pxx, pyyo[k] = Pyy, pxyo[k] = Pxy;
-        seqo[k] = von_mises(sxx, syy, sxy, szz);
+        tsxx[k] = t.xx, tsyy[k] = t.yy, tsxy[k] = t.xy, tszz[k] = szz;
+        pxxo[k] = P.xx, pyyo[k] = P.yy, pxyo[k] = P.xy;
+        seqo[k] = von_mises(t.xx, t.yy, t.xy, szz);
       }
     }
   } // namespace
@@ -1142,22 +1153,18 @@ namespace dem
   void System::apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping)
   {
     const int a = p.i[k], b = p.j[k];
-    const double nx = p.nx[k], ny = p.ny[k];
-    double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
-    double tq = tau;
+    double fx, fy, tq, work;
     if (prm.damping_ratio > 0.0)
     {
-      const double cd = prm.damping_ratio * pc_[k];
-      const double rvx = e.vx[b] - e.vx[a], rvy = e.vy[b] - e.vy[a];
-      const double vn = rvx * nx + rvy * ny;
-      const double vt = tangential_damping ? -rvx * ny + rvy * nx -
-                                                 (p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b])
-                                           : 0.0;
-      fx += cd * (vn * nx - vt * ny);
-      fy += cd * (vn * ny + vt * nx);
-      tq += cd * vt;
-      energy.damping += cd * (vn * vn + vt * vt) * dt_;
+      pair_force_terms<true>(p.nx[k], p.ny[k], sig, tau, prm.damping_ratio * pc_[k],
+                             e.vx[b] - e.vx[a], e.vy[b] - e.vy[a],
+                             p.q_ij[k] * e.omega[a] + p.q_ji[k] * e.omega[b], tangential_damping,
+                             dt_, fx, fy, tq, work);
+      energy.damping += work;
     }
+    else
+      pair_force_terms<false>(p.nx[k], p.ny[k], sig, tau, 0.0, 0.0, 0.0, 0.0, false, dt_, fx, fy,
+                              tq, work);
     e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
     e.torque[a] += p.q_ij[k] * tq;
     e.torque[b] += p.q_ji[k] * tq;
@@ -1207,24 +1214,19 @@ namespace dem
       for (std::size_t k = 0; k < np; ++k)
       {
         const int ea = pi[k], eb = pj[k];
-        const double nx = nxa[k], ny = nya[k];
         double area = area0[k] * weight[k];
         if constexpr (current_areas)
-          area *= 0.5 * (jr[ea] / qij[k] + jr[eb] / qji[k]);
+          area *= face_area_factor(jr[ea], qij[k], jr[eb], qji[k]);
         const double sig = 0.5 * (sij[k] + sji[k]) * area, tau = 0.5 * (tij[k] + tji[k]) * area;
-        double fx = sig * nx - tau * ny, fy = sig * ny + tau * nx;
-        double tq = tau;
+        double fx, fy, tq, work = 0.0;
         if constexpr (damping)
-        {
-          const double cd = ratio * pc[k];
-          const double rvx = vx[eb] - vx[ea], rvy = vy[eb] - vy[ea];
-          const double vn = rvx * nx + rvy * ny;
-          const double vt = -rvx * ny + rvy * nx - (qij[k] * om[ea] + qji[k] * om[eb]);
-          fx += cd * (vn * nx - vt * ny);
-          fy += cd * (vn * ny + vt * nx);
-          tq += cd * vt;
-          dwo[k] = cd * (vn * vn + vt * vt) * dt;
-        }
+          pair_force_terms<true>(nxa[k], nya[k], sig, tau, ratio * pc[k], vx[eb] - vx[ea],
+                                 vy[eb] - vy[ea], qij[k] * om[ea] + qji[k] * om[eb], true, dt, fx,
+                                 fy, tq, work);
+        else
+          pair_force_terms<false>(nxa[k], nya[k], sig, tau, 0.0, 0.0, 0.0, 0.0, false, dt, fx, fy,
+                                  tq, work);
+        dwo[k] = work;
         fxo[k] = fx, fyo[k] = fy;
         tqa[k] = qij[k] * tq, tqb[k] = qji[k] * tq;
       }

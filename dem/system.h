@@ -81,6 +81,13 @@ namespace dem
     double sigma;   ///< mean normal specific force of the pair, Pa
   };
 
+  /// The mean of both sides' J R / q: what the face area S0 of a pair carries with
+  /// FaceArea::current (System::face_area)
+  inline double face_area_factor(double jr_i, double q_ij, double jr_j, double q_ji)
+  {
+    return 0.5 * (jr_i / q_ij + jr_j / q_ji);
+  }
+
   /// Constants of one material in the pair law and the return.
   struct MaterialConstants
   {
@@ -211,7 +218,7 @@ namespace dem
     {
       double area = p.area0[k] * weight;
       if (current_areas())
-        area *= 0.5 * (jr_[p.i[k]] / p.q_ij[k] + jr_[p.j[k]] / p.q_ji[k]);
+        area *= face_area_factor(jr_[p.i[k]], p.q_ij[k], jr_[p.j[k]], p.q_ji[k]);
       return area;
     }
     /// Volume ratio the forces of pair k carry: face_area() over its value at J = 1 (1
