@@ -59,12 +59,10 @@ namespace dem
   // partial pair stores the bonded tension and shear in proportion k and the
   // friction shear of the unbonded part in proportion 1 - k.
   double System::pair_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
-                             double pb, double tauf) const
+                             double pb, double ua, double ub, double tauf) const
   {
     const std::uint8_t stage = p.stage[k];
-    const double qa = p.q_ij[k], qb = p.q_ji[k];
-    const double pbar =
-        in_lattice(stage) ? (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb) : 0.0;
+    const double pbar = in_lattice(stage) ? pair_pbar(k, pa, pb, ua, ub) : 0.0;
     const double jk = pair_j(k);
     const double va = e.volume0[p.i[k]] * pw_a_[k] * jk, vb = e.volume0[p.j[k]] * pw_b_[k] * jk;
     const double da = sa - pbar, db = sb - pbar;
@@ -189,7 +187,7 @@ namespace dem
         {
           if (sa != 0.0 || sb != 0.0 || ta != 0.0 || tb != 0.0)
           {
-            energy.friction += pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+            energy.friction += pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
             p.s_ij[k] = p.s_ji[k] = p.t_ij[k] = p.t_ji[k] = 0.0;
           }
           active_[k] = 0;
@@ -213,7 +211,7 @@ namespace dem
       }
       active_[k] = 1;
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb, tf0 = tf;
-      const double e_old = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      const double e_old = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
       const double q0a = p.q_ij[k], q0b = p.q_ji[k];
       const double mid = 1.0 + 0.5 * dr / (q0a + q0b);
       const double qa = q0a * mid, qb = q0b * mid, qsum = qa + qb;
@@ -265,7 +263,7 @@ namespace dem
             0.5 * (va * (kn * (sa0 + sa) * de_a + kk * (ta0 + ta) * dg_a) +
                    vb * (kn * (sb0 + sb) * de_b + kk * (tb0 + tb) * dg_b) +
                    (welding ? (1.0 - kk) * (va + vb) * (tf0 + tf) * dg_f : 0.0));
-        energy.friction += work - (pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf) - e_old);
+        energy.friction += work - (pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf) - e_old);
       }
       p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb, p.tau_f[k] = tf;
       if (leaving)
@@ -300,13 +298,15 @@ namespace dem
     const double nx = p.nx[k], ny = p.ny[k];
     double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
     const double pa1 = lattice ? e.p_side[a] : 0.0, pb1 = lattice ? e.p_side[b] : 0.0;
+    // (U does not change in the return: the trial's is the stored one)
+    const double ua1 = lattice ? e.p_uni[a] : 0.0, ub1 = lattice ? e.p_uni[b] : 0.0;
     const bool mapped =
         map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
     double dwa = 0.0, dwb = 0.0;
     if (mapped)
     {
       const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
-      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, tf);
+      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, ua1, ub1, tf);
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       // contact and partial sides take the element's deviatoric scaling b but not
       // its shift a = sigma_m (1 - M): they carry no volumetric part P (no D terms),
@@ -327,24 +327,24 @@ namespace dem
       const bool partial = stage != stage_of(PairStage::unlinked);
       const double kk = partial ? p.k_link[k] : 1.0;
       const double kn = partial && sa + sb > 0.0 ? kk : 1.0;
-      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf) -
+      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf) -
                         pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
-                                    pb0 - pb1, 0.0) +
+                                    pb0 - pb1, 0.0, 0.0, 0.0) +
                         aa * ab / (aa + ab) * (kn * ds * ds + kk * dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;
     }
     auto set_k = [&](double kk, double &sink)
     {
-      const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+      const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
       p.k_link[k] = kk;
-      sink += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+      sink += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
     };
     const double mu = ip.friction;
     if (!lattice)
     {
       // the map may have moved the contact sides: Coulomb and compression again
-      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
       if (stage == stage_of(PairStage::unlinked))
       {
         if (sa + sb >= 0.0)
@@ -357,7 +357,7 @@ namespace dem
       }
       else
         tf = clamp_abs(tf, mu * std::max(-0.5 * (sa + sb), 0.0));
-      energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+      energy.friction += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
       const double sig = 0.5 * (sa + sb);
       if (ip.welding && stage != stage_of(PairStage::breaking) && -sig > ip.weld_p0 &&
           dwa + dwb > 0.0)
@@ -379,10 +379,10 @@ namespace dem
         // sigma_y / k (up to 4e10 Pa in the quick scene), and an increment of k
         // multiplied the joint's traction and stored energy (one weld completing from
         // k = 0.024 booked 3.9e-8 J, 10 % of the run's work, docs/sliding.md).
-        const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+        const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
         weld_increment(k0, k1, tf, ta, tb);
         p.k_link[k] = k1;
-        energy.welding += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, tf);
+        energy.welding += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
         bonds.welded_area += (k1 - k0) * p.area0[k];
         if (k1 >= 1.0)
           link_events_.push_back(k);
@@ -402,7 +402,7 @@ namespace dem
         {
           // fully broken: an unlinked contact; compression kept, the shear is the
           // unbonded part's friction state; the work counters restart
-          const double e0u = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+          const double e0u = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
           const bool was_breaking = stage == stage_of(PairStage::breaking);
           p.stage[k] = stage = stage_of(PairStage::unlinked);
           p.k_link[k] = 0.0;
@@ -414,7 +414,7 @@ namespace dem
             ta = tb = clamp_abs(tf, mu * -sig);
           }
           p.w_ij[k] = p.w_ji[k] = 0.0;
-          energy.fracture += e0u - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, tf);
+          energy.fracture += e0u - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
           if (was_breaking)
           {
             ++bonds.breaks_completed;
@@ -447,15 +447,15 @@ namespace dem
     double u = 0.0;
     for (std::size_t el : elements)
     {
-      u += e.volume0[el] * element_j(el) * volumetric_energy_density(el, e.p_side[el], e.szz[el]);
+      u += e.volume0[el] * element_j(el) *
+           volumetric_energy_density(el, e.p_side[el], e.p_uni[el], e.szz[el]);
       for (std::size_t q = elem_pair_start_[el]; q < elem_pair_start_[el + 1]; ++q)
       {
         const std::size_t k = elem_pairs_[q];
         if (pair_mark_[k])
           continue;
         pair_mark_[k] = 1;
-        u += pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[p.i[k]],
-                         e.p_side[p.j[k]], p.tau_f[k]);
+        u += stored_pair_energy(k);
       }
     }
     for (std::size_t el : elements)
@@ -469,6 +469,9 @@ namespace dem
     auto restart = [this](std::size_t el)
     {
       reset_side_weights(el, false); // inside the measured difference below
+      // the sides carry beta P + U; with the weights at 1, P + U
+      e.p_side[el] += e.p_uni[el];
+      e.p_uni[el] = 0.0;
       e.volume_measure[el] = static_cast<std::uint8_t>(VolumeMeasure::pairs);
     };
     // the energy these changes re-measure is local: the two elements of each pair
@@ -495,9 +498,8 @@ namespace dem
         // pair leaves it without (its spring part is what it keeps; with P kept, a pair
         // leaving a highly pressed element carried its pressure as a spring stress and
         // the re-measure swung by 100 times the work of a sliding run)
-        const double pbar = (p.q_ij[k] * beta_a_[k] * e.p_side[p.i[k]] +
-                             p.q_ji[k] * beta_b_[k] * e.p_side[p.j[k]]) /
-                            (p.q_ij[k] + p.q_ji[k]);
+        const double pbar = pair_pbar(k, e.p_side[p.i[k]], e.p_side[p.j[k]], e.p_uni[p.i[k]],
+                                      e.p_uni[p.j[k]]);
         p.s_ij[k] -= pbar;
         p.s_ji[k] -= pbar;
         lattice_add(k, -1);
@@ -531,9 +533,8 @@ namespace dem
         --n_contact_pairs_;
         {
           // joining the lattice, the sides take up the elements' volumetric part
-          const double pbar = (p.q_ij[k] * beta_a_[k] * e.p_side[p.i[k]] +
-                               p.q_ji[k] * beta_b_[k] * e.p_side[p.j[k]]) /
-                              (p.q_ij[k] + p.q_ji[k]);
+          const double pbar = pair_pbar(k, e.p_side[p.i[k]], e.p_side[p.j[k]],
+                                        e.p_uni[p.i[k]], e.p_uni[p.j[k]]);
           p.s_ij[k] += pbar;
           p.s_ji[k] += pbar;
         }

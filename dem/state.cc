@@ -12,7 +12,8 @@ namespace dem
     for (Vec *v :
          {&x,   &y,   &vx,     &vy,     &theta,   &omega,     &dx,       &dy,       &dtheta,
           &fx,  &fy,  &torque, &radius, &volume0, &mass,      &inv_mass, &inertia,  &inv_inertia,
-          &sxx, &syy, &sxy,    &szz,    &eps_p,   &w_plastic, &ln_j,     &eps_zz_p, &p_side})
+          &sxx, &syy, &sxy,    &szz,    &eps_p,   &w_plastic, &ln_j,     &eps_zz_p, &p_side,
+          &p_uni})
       v->resize(n, 0.0);
     weight.resize(n, 1.0);
     vol_weight.resize(n, 1.0);
@@ -52,7 +53,7 @@ namespace dem
                          &dy,   &dtheta,   &fx,      &fy,          &torque, &radius, &volume0,
                          &mass, &inv_mass, &inertia, &inv_inertia, &weight, &sxx,    &syy,
                          &sxy,  &szz,      &eps_p,   &w_plastic,   &ln_j,   &eps_zz_p, &p_side,
-                         &vol_weight})
+                         &p_uni,  &vol_weight})
             (*v)[to] = (*v)[from];
         });
     resize(m);

@@ -46,6 +46,10 @@ namespace dem
     Vec ln_j;      // log of the geometric in-plane area ratio
     Vec eps_zz_p;  // out-of-plane plastic strain (thickness change in plane stress)
     Vec p_side;    // volumetric part P of the side values (sum of D dsm, mapped by returns)
+    /// uniform-weight volumetric part U of the side values: the split closure
+    /// (VolumeMeasure::split) puts P on the beta weights and U on all sides alike,
+    /// a side carries beta P + U; 0 for every other closure
+    Vec p_uni;
     std::vector<std::uint8_t> volume_measure; // dem::VolumeMeasure used in the last step
     /// 1: the pairs of this element never start breaking (grips of a specimen; the
     /// handshake zone of the coupling is elastic)
@@ -69,7 +73,7 @@ namespace dem
       ar(radius), ar(volume0), ar(mass), ar(inv_mass), ar(inertia), ar(inv_inertia);
       ar(weight), ar(vol_weight);
       ar(sxx), ar(syy), ar(sxy), ar(szz), ar(eps_p), ar(w_plastic), ar(ln_j), ar(eps_zz_p);
-      ar(p_side), ar(volume_measure), ar(no_fracture), ar(elastic);
+      ar(p_side), ar(p_uni), ar(volume_measure), ar(no_fracture), ar(elastic);
     }
   };
 

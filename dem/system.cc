@@ -190,7 +190,7 @@ namespace dem
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
     acc_b_.assign(n, LeastSquaresSums{});
-    for (Vec *v : {&jr_, &p_trial_, &dsm_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
+    for (Vec *v : {&jr_, &p_trial_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
     update_topology();
@@ -422,6 +422,8 @@ namespace dem
     std::fill_n(acc_b_.begin(), n, LeastSquaresSums{});
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
+    if (trace_closure)
+      r_edge_.assign(n, 0.0);
     const std::size_t np = p.size();
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
     // chunks of pairs: what stays within the pass (the new normals until the atan2
@@ -502,6 +504,13 @@ namespace dem
         {
           acc_[a].add_traction(wa, nxn, nyn, s1c[o], t1c[o]);
           acc_[b].add_traction(wb, nxn, nyn, s2c[o], t2c[o]);
+          // the trace the split's repair of side mismatch moves across a pair whose
+          // other end is not a split element (volume_closure_pass)
+          const std::uint8_t split = static_cast<std::uint8_t>(VolumeMeasure::split);
+          if (e.volume_measure[b] != split)
+            r_edge_[a] += wa * (s1c[o] - p.s_ij[k] - epsc[o]);
+          if (e.volume_measure[a] != split)
+            r_edge_[b] += wb * (s2c[o] - p.s_ji[k] - epsc[o]);
         }
         acc_[a].add_fabric(wa, nxn, nyn);
         acc_[b].add_fabric(wb, nxn, nyn);
@@ -587,12 +596,16 @@ namespace dem
       if (fresh_metric_[k])
       {
         // the weights go live: book the re-measured spring energy
-        const double e0 = pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
-                                      e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        const double e0 = stored_pair_energy(pk);
         slot = beta;
-        energy.remeasure += e0 - pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
-                                             e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        energy.remeasure += e0 - stored_pair_energy(pk);
       }
+      else
+        // the side keeps carrying beta P (total form, 2026-12-13): the D terms of
+        // a side are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With
+        // beta dP alone the springs took -P dbeta without strain (the weighted
+        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps)
+        (first ? dvb_a_ : dvb_b_)[pk] = e.p_side[k] * (beta - slot);
       slot = beta;
     }
     return true;
@@ -615,7 +628,14 @@ namespace dem
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
-    const std::size_t n = e.size();
+    const std::size_t n = e.size(), np = p.size();
+    // what changed weights add to the sides (metric_ln_j; beta-weighted closures
+    // are plane strain only)
+    if (plane_strain || dvb_a_.size() != np)
+    {
+      dvb_a_.assign(np, 0.0);
+      dvb_b_.assign(np, 0.0);
+    }
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
@@ -627,16 +647,36 @@ namespace dem
       // with a welded seventh pair keeps the pair-based closure there
       if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && det_r > 0.0)
       {
-        const double det_b = acc_b_[k].bxx * acc_b_[k].byy - acc_b_[k].bxy * acc_b_[k].byx;
-        lnj = std::log(det_b / det_r);
-        measure = VolumeMeasure::least_squares;
+        // plane strain, isotropic reference fabric (a full hexagon): the split
+        // closure with the metric volume; the trace closure where the metric fit or
+        // its weights fail, or a welded seventh pair makes G anisotropic
+        if (plane_strain && isotropic_fabric(gxx_[k], gxy_[k], gyy_[k]) && metric_ln_j(k, lnj))
+          measure = VolumeMeasure::split;
+        else
+        {
+          const double det_b = acc_b_[k].bxx * acc_b_[k].byy - acc_b_[k].bxy * acc_b_[k].byx;
+          lnj = std::log(det_b / det_r);
+          measure = VolumeMeasure::least_squares;
+        }
       }
       else if (plane_strain && nlinked_[k] >= 3 && metric_ln_j(k, lnj))
         measure = VolumeMeasure::metric;
       fresh_metric_[k] = 0;
-      if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) &&
-          measure != VolumeMeasure::metric)
+      const std::uint8_t now = static_cast<std::uint8_t>(measure);
+      // the energy the change of measure re-measures (booked below)
+      const double e_prev = previous != now ? volumetric_energy_density(k, e.p_side[k], e.p_uni[k], e.szz[k]) : 0.0;
+      if (beta_weighted(previous) && !beta_weighted(now))
         reset_side_weights(k, true);
+      if (previous == static_cast<std::uint8_t>(VolumeMeasure::split) && measure != VolumeMeasure::split)
+      {
+        // the sides carry beta P + U; with the weights back at 1 that is P + U
+        // (the spring energy this changes is booked by reset_side_weights)
+        if (beta_weighted(now))
+          reset_side_weights(k, true);
+        e.p_side[k] += e.p_uni[k];
+        e.p_uni[k] = 0.0;
+      }
+      double dpu = 0.0;
 
       double dsm, dszz;
       if (measure != VolumeMeasure::pairs && previous == static_cast<std::uint8_t>(measure))
@@ -646,6 +686,29 @@ namespace dem
         {
           dsm = two_g * dvol / (3.0 - D * (2.0 + mc_.c_zz));
           dszz = mc_.c_zz * D * dsm;
+        }
+        else if (measure == VolumeMeasure::split)
+        {
+          // Split closure (2026-12-13; docs/dem_pair_law.md): the trace closure's
+          // two terms each on the weights that make them a gradient. The volume
+          // term on the beta weights of the metric fit, P += k_J dlnJ (potential
+          // P^2 / 2 k_J in lnJ); the springs' trace change dtr taken out on uniform
+          // weights, U -= dtr / 2 (potential -U^2 / 2G in the pair-based volume:
+          // dtr = A for equal sides). For an isotropic G both add trace 2 per unit
+          // (sum w beta = 2: lnJ is homogeneous of degree 2 in the lengths), so the
+          // element's trace follows the trace closure's target step by step; only
+          // how the volume term is shared among the sides changes. The trace
+          // closure put both on uniform weights: its volume term has no potential,
+          // the 1.05 % of the work the plane-strain tension test lost.
+          dszz = mc_.dszz_coef * dvol;
+          double ga, gb, gc;
+          reference_fabric(k, ga, gb, gc);
+          const double det = ga * gc - gb * gb;
+          const double tr0 =
+              (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
+          const double dtr = tr0 - lat_trace_[k];
+          dsm = no_d ? 0.0 : split_kj() * dvol / D;
+          dpu = no_d ? 0.0 : -0.5 * (dtr - r_edge_[k]);
         }
         else if (plane_strain)
         {
@@ -682,13 +745,12 @@ namespace dem
       }
       else
       {
-        if (previous == static_cast<std::uint8_t>(VolumeMeasure::metric) ||
-            measure == VolumeMeasure::metric)
+        if (beta_weighted(previous) || beta_weighted(now))
         {
           // the pair-based closure acts with uniform weights; weights written by
           // metric_ln_j this step were never live
-          reset_side_weights(k, previous == static_cast<std::uint8_t>(VolumeMeasure::metric));
-          fresh_metric_[k] = measure == VolumeMeasure::metric;
+          reset_side_weights(k, beta_weighted(previous));
+          fresh_metric_[k] = beta_weighted(now);
         }
         dsm = A / (3.0 - D * (f + mc_.c_zz));
         dszz = mc_.c_zz * D * dsm;
@@ -697,18 +759,26 @@ namespace dem
         e.ln_j[k] = lnj;
       else if (f > 0.0)
         e.ln_j[k] += 2.0 / f * A / two_g;
-      // a metric element whose weights were just reset keeps the pair-based step;
-      // next step it continues with the metric closure
-      if (previous != static_cast<std::uint8_t>(measure))
+      // a metric or split element whose weights were just reset keeps the
+      // pair-based step; next step it continues with its own closure
+      if (previous != now)
       {
-        const double e0 = volumetric_energy_density(k, e.p_side[k], e.szz[k]);
-        e.volume_measure[k] = static_cast<std::uint8_t>(measure);
-        energy.remeasure += e.volume0[k] * element_j(k) *
-                            (e0 - volumetric_energy_density(k, e.p_side[k], e.szz[k]));
+        e.volume_measure[k] = now;
+        energy.remeasure +=
+            e.volume0[k] * element_j(k) *
+            (e_prev - volumetric_energy_density(k, e.p_side[k], e.p_uni[k], e.szz[k]));
       }
       dsm_[k] = no_d ? 0.0 : dsm;
-      const double p_old = e.p_side[k];
+      dpu_[k] = dpu;
+      const double p_old = e.p_side[k], u_old = e.p_uni[k];
       e.p_side[k] += D * dsm_[k];
+      e.p_uni[k] += dpu;
+      if (measure == VolumeMeasure::split)
+        // diagnostic: the uniform part's work on the pair-based volume minus the
+        // change of its potential, U (A - dtr) / 2G (the repair of side mismatch the
+        // returns leave); the volume part has its potential
+        energy.closure += e.volume0[k] * element_j(k) *
+                          (0.5 * (u_old + e.p_uni[k]) * A + (e.p_uni[k] * e.p_uni[k] - u_old * u_old)) / two_g;
       if (measure == VolumeMeasure::least_squares && !no_d)
       {
         // diagnostic: work the D terms do on the pair-based volume (A / 2G) minus the
@@ -731,11 +801,9 @@ namespace dem
       double &beta = (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk];
       if (book && beta != 1.0)
       {
-        const double e0 = pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
-                                      e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        const double e0 = stored_pair_energy(pk);
         beta = 1.0;
-        energy.remeasure += e0 - pair_energy(pk, p.s_ij[pk], p.s_ji[pk], p.t_ij[pk], p.t_ji[pk],
-                                             e.p_side[p.i[pk]], e.p_side[p.j[pk]], p.tau_f[pk]);
+        energy.remeasure += e0 - stored_pair_energy(pk);
       }
       beta = 1.0;
     }
@@ -748,7 +816,7 @@ namespace dem
     {
       const std::uint8_t *stage;
       const std::int32_t *i, *j;
-      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm;
+      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm, *dpu, *dvb_a, *dvb_b;
       double *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji; // updated on lattice pairs only
     };
 
@@ -762,6 +830,7 @@ namespace dem
       const double *__restrict midv = a.mid, *__restrict idv = a.inv_den, *__restrict drv = a.dr;
       const double *__restrict duv = a.du, *__restrict de0 = a.de0, *__restrict dg0 = a.dg0;
       const double *__restrict ba = a.beta_a, *__restrict bb = a.beta_b, *__restrict dsm = a.dsm;
+      const double *__restrict dpu = a.dpu, *__restrict dva = a.dvb_a, *__restrict dvb = a.dvb_b;
       double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji, *__restrict tij = a.t_ij;
       double *__restrict tji = a.t_ji, *__restrict qij = a.q_ij, *__restrict qji = a.q_ji;
       // no store aliases a load (GCC ignores __restrict on these locals)
@@ -774,7 +843,8 @@ namespace dem
         const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
         const double inv_den = idv[k];
         const double dr = drv[k], du = duv[k];
-        const double da = D * dsm[pi[k]] * ba[k], db = D * dsm[pj[k]] * bb[k];
+        const double da = D * dsm[pi[k]] * ba[k] + dpu[pi[k]] + dva[k];
+        const double db = D * dsm[pj[k]] * bb[k] + dpu[pj[k]] + dvb[k];
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
         const double de_a = de0[k] + qb * (db - da) * inv_den;
         const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
@@ -802,7 +872,8 @@ namespace dem
     const std::size_t np = p.size();
     const SplitArrays arrays{p.stage.data(),  p.i.data(),     p.j.data(),     mid_.data(),
                              inv_den_.data(), dr_.data(),     du_.data(),     de0_.data(),
-                             dg0_.data(),     beta_a_.data(), beta_b_.data(), dsm_.data(),
+                             dg0_.data(),     beta_a_.data(), beta_b_.data(), dsm_.data(),     dpu_.data(),
+                             dvb_a_.data(),   dvb_b_.data(),
                              p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};
     split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
@@ -967,7 +1038,7 @@ namespace dem
         // in plane stress the trial carries the plastic area change into P and the
         // sigma_zz correction takes part of it back, so P is re-anchored at its
         // continuum value (lambda / K) sigma_m
-        const double p0 = e.p_side[k];
+        const double p0 = e.p_side[k], u = e.p_uni[k];
         // elements not measured by the least-squares fit of a full neighbourhood
         // (free faces, corners, debris) re-anchor too in plane strain: their
         // measures are not affine under non-affine plastic flow, and keeping P let
@@ -981,15 +1052,20 @@ namespace dem
         // carried the difference, and the elastic energy of that split grew to 64 %
         // of the work (balance error 63 %). No element of the tension, shear and
         // free-face tests reaches the bound (their printouts are unchanged by it)
+        // The split closure keeps P and U as the least-squares elements keep P (its
+        // sides carry P + U up to the beta weights); a re-anchor moves P, so that U
+        // (0 elsewhere) never changes in the return
+        const std::uint8_t vm = e.volume_measure[k];
         const double p_anchor = c.lambda / c.K * (sxx + syy + szz) / 3.0;
         const bool reanchor =
             plane_stress ||
-            e.volume_measure[k] != static_cast<std::uint8_t>(VolumeMeasure::least_squares) ||
-            std::abs(p0 + padd - p_anchor) > 0.5 * material.yield_stress;
-        const double p1 = reanchor ? p_anchor : p0 + padd;
-        energy.plastic +=
-            e.volume0[k] * element_j(k) *
-            (volumetric_energy_density(k, p0, tszz_[k]) - volumetric_energy_density(k, p1, szz));
+            (vm != static_cast<std::uint8_t>(VolumeMeasure::least_squares) &&
+             vm != static_cast<std::uint8_t>(VolumeMeasure::split)) ||
+            std::abs(p0 + u + padd - p_anchor) > 0.5 * material.yield_stress;
+        const double p1 = reanchor ? p_anchor - u : p0 + padd;
+        energy.plastic += e.volume0[k] * element_j(k) *
+                          (volumetric_energy_density(k, p0, u, tszz_[k]) -
+                           volumetric_energy_density(k, p1, u, szz));
         e.p_side[k] = p1;
       }
     }
@@ -1273,7 +1349,9 @@ namespace dem
         }
         const double nx = p.nx[k], ny = p.ny[k];
         double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b]);
+        // (U does not change in the return: the trial's is the stored one)
+        const double ua = e.p_uni[a], ub = e.p_uni[b];
+        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b], ua, ub);
         const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
         p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
         p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
@@ -1298,9 +1376,9 @@ namespace dem
         // (all per reference volume, times the J of the pair's forces; added to
         // energy.plastic in step 3, in pair order)
         plc[o] =
-            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b]) -
+            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b], ua, ub) -
                          pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b]) +
+                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b], 0.0, 0.0) +
                          aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
         p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
         // Eq. 6: breaking begins (apply_bond_events)
@@ -1379,10 +1457,10 @@ namespace dem
       const int a = p.i[k], b = p.j[k];
       const double qa = p.q_ij[k], qb = p.q_ji[k], wk = p.weight[k];
       const double area = face_area(k, 1.0);
-      // the arm-weighted mean of both ends' beta P (pair_energy's pbar), each end
+      // the arm-weighted mean of both ends' beta P + U (pair_pbar), each end
       // at its own weight minus the pair's
-      const double sig = (qa * beta_a_[k] * (e.vol_weight[a] - wk) * e.p_side[a] +
-                          qb * beta_b_[k] * (e.vol_weight[b] - wk) * e.p_side[b]) /
+      const double sig = (qa * (e.vol_weight[a] - wk) * (beta_a_[k] * e.p_side[a] + e.p_uni[a]) +
+                          qb * (e.vol_weight[b] - wk) * (beta_b_[k] * e.p_side[b] + e.p_uni[b])) /
                          (qa + qb) * area;
       const double fx = sig * p.nx[k], fy = sig * p.ny[k];
       e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;
@@ -1601,19 +1679,30 @@ namespace dem
   // holds (3 - D (f + c)) P^2 / 4GD (f = 2 for least-squares and metric elements)
   // and (sigma_zz - c P)^2 / 4G.
   double System::pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb,
-                                    double pa, double pb) const
+                                    double pa, double pb, double ua, double ub) const
   {
-    const double qa = p.q_ij[k], qb = p.q_ji[k];
-    const double pbar = (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb) / (qa + qb);
+    const double pbar = pair_pbar(k, pa, pb, ua, ub);
     const double da = sa - pbar, db = sb - pbar;
     return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
             e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
            (4.0 * mc_.G);
   }
 
-  double System::volumetric_energy_density(std::size_t k, double P, double szz) const
+  double System::volumetric_energy_density(std::size_t k, double P, double U, double szz) const
   {
     const MaterialConstants &c = mc_;
+    if (e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::split))
+    {
+      // the split closure's potential: P = k_J lnJ on the beta weights holds
+      // P^2 / 2 k_J, U = -(springs' trace) / 2 on uniform weights -U^2 / 2G (it takes
+      // the springs' own mean out: springs plus U carry no energy in a uniform
+      // dilatation), and sigma_zz - (lambda / k_J) P stays as in elastic motion
+      if (std::abs(c.D) < 1e-12)
+        return szz * szz / (4.0 * c.G);
+      const double kj = split_kj();
+      const double z = szz - c.dszz_coef / kj * P;
+      return (2.0 * c.G / kj * P * P - 2.0 * U * U + z * z) / (4.0 * c.G);
+    }
     const double f =
         e.volume_measure[k] == static_cast<std::uint8_t>(VolumeMeasure::pairs) ? fab_f_[k] : 2.0;
     const double vol = std::abs(c.D) < 1e-12 ? 0.0 : (3.0 - c.D * (f + c.c_zz)) * P * P / c.D;
@@ -1627,11 +1716,10 @@ namespace dem
     // handshake weights (1 outside an overlap band): the pair springs at the pair's
     // weight (its forces are scaled so), the volumetric part at the element's
     for (std::size_t k = 0; k < p.size(); ++k)
-      u += p.weight[k] * pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k],
-                                     e.p_side[p.i[k]], e.p_side[p.j[k]], p.tau_f[k]);
+      u += p.weight[k] * stored_pair_energy(k);
     for (std::size_t k = 0; k < e.n_local; ++k)
       u += e.vol_weight[k] * e.volume0[k] * element_j(k) *
-           volumetric_energy_density(k, e.p_side[k], e.szz[k]);
+           volumetric_energy_density(k, e.p_side[k], e.p_uni[k], e.szz[k]);
     return u;
   }
 

@@ -107,8 +107,17 @@ namespace dem
   {
     pairs = 0,         ///< pair-based (kinematic closure)
     least_squares = 1, ///< LS deformation gradient of a full neighbourhood
-    metric = 2         ///< metric fitted to own pair lengths (free faces, plane strain)
+    metric = 2,        ///< metric fitted to own pair lengths (free faces, plane strain)
+    split = 3          ///< full neighbourhood, plane strain: metric volume on beta weights,
+                       ///< the springs' trace on uniform weights (docs/dem_pair_law.md)
   };
+
+  /// The closures whose D terms act on the per-side weights beta (metric_ln_j)
+  inline bool beta_weighted(std::uint8_t m)
+  {
+    return m == static_cast<std::uint8_t>(VolumeMeasure::metric) ||
+           m == static_cast<std::uint8_t>(VolumeMeasure::split);
+  }
 
   class System
   {
@@ -242,9 +251,20 @@ namespace dem
     }
     /// Spring energy of linked pair k per reference volume (times pair_j(k) it is
     /// the pair's share of elastic_energy())
+    /// pa, pb: the ends' beta-weighted volumetric parts P, ua, ub their uniform parts U
     double pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
-                              double pb) const;
-    double volumetric_energy_density(std::size_t k, double P, double szz) const;
+                              double pb, double ua, double ub) const;
+    double volumetric_energy_density(std::size_t k, double P, double U, double szz) const;
+    /// dP / dlnJ of the split closure: (3 dsigma_m - dsigma_zz) / dlnJ over the trace
+    /// tr(G^-1 sum w beta n (x) n) = 2 the beta-weighted D terms add (lambda + G)
+    double split_kj() const { return 0.5 * (mc_.target_3sm - mc_.dszz_coef); }
+    /// the volumetric part the sides of linked pair k carry after Newton's third law:
+    /// the arm-weighted mean of both ends' beta P + U
+    double pair_pbar(std::size_t k, double pa, double pb, double ua, double ub) const
+    {
+      const double qa = p.q_ij[k], qb = p.q_ji[k];
+      return (qa * (beta_a_[k] * pa + ua) + qb * (beta_b_[k] * pb + ub)) / (qa + qb);
+    }
     double correct_side(int el, double nx, double ny, double &sig, double &tau,
                         bool shift = true) const;
     // contacts, welding and fracture (interaction.cc)
@@ -253,7 +273,14 @@ namespace dem
     void interaction_pair(std::size_t k);
     void apply_bond_events();
     double pair_energy(std::size_t k, double sa, double sb, double ta, double tb, double pa,
-                       double pb, double tauf) const;
+                       double pb, double ua, double ub, double tauf) const;
+    /// pair_energy of pair k in its stored state (any stage)
+    double stored_pair_energy(std::size_t k) const
+    {
+      const int a = p.i[k], b = p.j[k];
+      return pair_energy(k, p.s_ij[k], p.s_ji[k], p.t_ij[k], p.t_ji[k], e.p_side[a], e.p_side[b],
+                         e.p_uni[a], e.p_uni[b], p.tau_f[k]);
+    }
     void record(BondEvent::Kind kind, std::size_t k, double w, double opening);
     void apply_boundary_velocities(double t);
     void half_kick(double h);
@@ -295,11 +322,13 @@ namespace dem
     std::vector<LeastSquaresSums> acc_b_;
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
-    Vec dsm_, map_a_, map_b_, jr_, p_trial_;
+    Vec dsm_, dpu_, map_a_, map_b_, jr_, p_trial_; // dpu_: this step's change of p_uni
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
+    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (volume_closure_pass)
+    Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return

@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 
 #include <algorithm>
 #include <cmath>
@@ -130,17 +129,12 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
         "plastic / external = %.3f, %zu steps; closure work (diagnostic) %.3e = %.3g of the work\n",
         name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic, e.damping,
         rel, worst, e.plastic / e.external, res.summary.steps, e.closure, e.closure / e.external);
-    // issue 2: the balance closes within 1 % of the external work
-    // KNOWN GAP (issue 2 open): plane strain closes to 1.001 %, plane stress to 0.77 %
-    // (1.2 % and 0.9 % before the energies were booked at the forces' J, 2026-12-13).
-    // With the pair-based closure everywhere both close to 0.2 %: the rest is the work
-    // the geometric closures' D terms do on the pair-based volume at finite plastic
-    // strain, measured by the closure-work diagnostic (1.28 % plane strain, 0.75 %
-    // plane stress; the price of the spurious-pressure fix; docs/dem_pair_law.md).
-    if (ps == dem::PlaneState::plane_strain && !std::getenv("FDC_KNOWN_GAPS"))
-      std::printf("KNOWN GAP plane strain: |balance| / |external| = %.3g (limit 0.01)\n", rel);
-    else
-      EXPECT_LT(rel, 0.01) << name(ps);
+    // issue 2: the balance closes within 1 % of the external work. Measured
+    // 2026-12-13: plane strain 2.6e-6 with the split closure (1.001e-2 with the
+    // trace closure, whose volume term had no potential), plane stress 7.7e-3 (the
+    // kinematic form's volume term on uniform weights, the closure-work diagnostic
+    // 0.75 %; docs/dem_pair_law.md). The Verlet floor of the elastic tests is ~2e-4.
+    EXPECT_LT(rel, 0.01) << name(ps);
     // the test is meaningful only if plastic dissipation dominates the work
     // (at 3 % strain, ~10x the yield strain, plastic work is ~90 % of the total)
     EXPECT_GT(e.plastic, 0.5 * e.external) << name(ps);
