@@ -234,6 +234,8 @@ namespace dem
     // their pairs); new pairs start at 1
     beta_a_.resize(np, 1.0);
     beta_b_.resize(np, 1.0);
+    dvb_a_.resize(np, 0.0);
+    dvb_b_.resize(np, 0.0);
     active_.assign(np, 0);
     for (Vec *v : {&cgxx_, &cgxy_, &cgyy_})
       v->assign(n, 0.0);
@@ -243,6 +245,8 @@ namespace dem
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
+    metric_ok_.assign(n, 0);
+    metric_inv_.resize(6 * n);
     fresh_metric_.resize(n, 0);
     elem_pair_start_.assign(n + 1, 0);
     for (std::size_t k = 0; k < np; ++k)
@@ -284,6 +288,7 @@ namespace dem
     const double sg = sign, wa = pw_a_[k], wb = pw_b_[k];
     fab_f_[a] += sg * wa, fab_f_[b] += sg * wb;
     nlinked_[a] += sign, nlinked_[b] += sign;
+    metric_ok_[a] = metric_ok_[b] = 0;
     const double X = p.xref[k], Y = p.yref[k];
     const double rxx = X * X, rxy = X * Y, ryy = Y * Y, il2 = 1.0 / (rxx + ryy);
     for (const int el : {a, b})
@@ -525,44 +530,89 @@ namespace dem
     }
   }
 
-  // Volume ratio of element k from its own linked pair lengths: the metric C of an
-  // affine map fitted by least squares to r_j^2 = X_j . C . X_j (exact for affine
-  // motion; a function of pair lengths only). False if fewer than 3 pairs or the
-  // fit is degenerate.
-  bool System::metric_ln_j(std::size_t k, double &lnj)
+  // The inverse of the least-squares matrix M = sum phi phi^T, phi = (X^2, 2XY, Y^2),
+  // of element k's lattice pairs' reference vectors (metric_ln_j): cached, since it
+  // changes only with the lattice (lattice_add and update_topology clear the cache).
+  void System::metric_inverse(std::size_t k)
   {
-    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, rhs[3] = {0, 0, 0};
+    double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     int count = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
       if (!in_lattice(p.stage[pk]))
         continue;
-      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
+      const double X = p.xref[pk], Y = p.yref[pk];
       const double phi[3] = {X * X, 2 * X * Y, Y * Y};
       for (int u = 0; u < 3; ++u)
-      {
-        rhs[u] += phi[u] * r2;
         for (int v = 0; v < 3; ++v)
           M[u][v] += phi[u] * phi[v];
-      }
       ++count;
     }
+    metric_ok_[k] = 2;
     if (count < 3)
-      return false;
+      return;
     const double det = det3(M);
     const double scale = M[0][0] + M[1][1] + M[2][2];
     if (std::abs(det) < 1e-6 * scale * scale * scale)
+      return;
+    double *mi = &metric_inv_[6 * k];
+    // the symmetric inverse by cofactors: (0,0) (0,1) (0,2) (1,1) (1,2) (2,2)
+    mi[0] = (M[1][1] * M[2][2] - M[1][2] * M[2][1]) / det;
+    mi[1] = (M[0][2] * M[2][1] - M[0][1] * M[2][2]) / det;
+    mi[2] = (M[0][1] * M[1][2] - M[0][2] * M[1][1]) / det;
+    mi[3] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) / det;
+    mi[4] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) / det;
+    mi[5] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) / det;
+    metric_ok_[k] = 1;
+  }
+
+  // Volume ratio of element k from its own linked pair lengths: the metric C of an
+  // affine map fitted by least squares to r_j^2 = X_j . C . X_j (exact for affine
+  // motion; a function of pair lengths only). False if fewer than 3 pairs or the
+  // fit is degenerate.
+  bool System::metric_ln_j(std::size_t k, double &lnj)
+  {
+    if (metric_ok_[k] == 0)
+      metric_inverse(k);
+    if (metric_ok_[k] != 1)
       return false;
+    // the element's lattice pairs: index, r^2, phi and which end k is (at most 32)
+    std::size_t idx[32];
+    double r2s[32], ph[32][3];
+    bool firsts[32];
+    double rhs[3] = {0, 0, 0};
+    std::size_t nb = 0;
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (!in_lattice(p.stage[pk]))
+        continue;
+      if (nb == 32)
+        return false;
+      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
+      ph[nb][0] = X * X, ph[nb][1] = 2 * X * Y, ph[nb][2] = Y * Y;
+      for (int u = 0; u < 3; ++u)
+        rhs[u] += ph[nb][u] * r2;
+      idx[nb] = pk, r2s[nb] = r2, firsts[nb] = static_cast<std::size_t>(p.i[pk]) == k;
+      ++nb;
+    }
+    const double *mi = &metric_inv_[6 * k];
+    auto apply = [mi](const double b[3], double x[3])
+    {
+      x[0] = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
+      x[1] = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
+      x[2] = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
+    };
     double c[3];
-    solve3(M, rhs, det, c);
+    apply(rhs, c);
     const double detc = c[0] * c[2] - c[1] * c[1];
     if (!(detc > 0))
       return false;
     lnj = 0.5 * std::log(detc);
     const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
     double mg[3];
-    solve3(M, g, det, mg);
+    apply(g, mg);
     // per-side weights beta_j = (d lnJ / d ln r_j) / w_j of the D terms, so that the
     // volumetric pair forces are the gradient of a function of lnJ (1 for the full
     // reference hexagon). A fit whose weights leave [0, 4] is too ill-conditioned to
@@ -570,42 +620,36 @@ namespace dem
     // into the sides of a debris element when a pair left the lattice): the
     // pair-based closure then.
     double betas[32];
-    std::size_t nb = 0;
-    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    for (std::size_t o = 0; o < nb; ++o)
     {
-      const std::size_t pk = elem_pairs_[q];
-      if (!in_lattice(p.stage[pk]))
-        continue;
-      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
-      const double dl = r2 * (mg[0] * X * X + mg[1] * 2 * X * Y + mg[2] * Y * Y);
-      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      const double beta = dl / (first ? pw_a_[pk] : pw_b_[pk]);
-      if (!(beta >= 0.0 && beta <= 4.0) || nb == 32)
+      const std::size_t pk = idx[o];
+      const double dl = r2s[o] * (mg[0] * ph[o][0] + mg[1] * ph[o][1] + mg[2] * ph[o][2]);
+      const double beta = dl / (firsts[o] ? pw_a_[pk] : pw_b_[pk]);
+      if (!(beta >= 0.0 && beta <= 4.0))
         return false;
-      betas[nb++] = beta;
+      betas[o] = beta;
     }
-    nb = 0;
-    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    for (std::size_t o = 0; o < nb; ++o)
     {
-      const std::size_t pk = elem_pairs_[q];
-      if (!in_lattice(p.stage[pk]))
-        continue;
-      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      const double beta = betas[nb++];
-      double &slot = (first ? beta_a_ : beta_b_)[pk];
+      const std::size_t pk = idx[o];
+      const double beta = betas[o];
+      double &slot = (firsts[o] ? beta_a_ : beta_b_)[pk];
+      double &dv = (firsts[o] ? dvb_a_ : dvb_b_)[pk];
       if (fresh_metric_[k])
       {
         // the weights go live: book the re-measured spring energy
         const double e0 = stored_pair_energy(pk);
         slot = beta;
         energy.remeasure += e0 - stored_pair_energy(pk);
+        dv = 0.0;
       }
       else
         // the side keeps carrying beta P (total form, 2026-12-13): the D terms of
         // a side are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With
         // beta dP alone the springs took -P dbeta without strain (the weighted
-        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps)
-        (first ? dvb_a_ : dvb_b_)[pk] = e.p_side[k] * (beta - slot);
+        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps). dvb_ of the
+        // sides of elements without beta weights stays 0 (reset_side_weights)
+        dv = e.p_side[k] * (beta - slot);
       slot = beta;
     }
     return true;
@@ -628,14 +672,7 @@ namespace dem
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
-    const std::size_t n = e.size(), np = p.size();
-    // what changed weights add to the sides (metric_ln_j; beta-weighted closures
-    // are plane strain only)
-    if (plane_strain || dvb_a_.size() != np)
-    {
-      dvb_a_.assign(np, 0.0);
-      dvb_b_.assign(np, 0.0);
-    }
+    const std::size_t n = e.size();
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
@@ -798,7 +835,9 @@ namespace dem
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
-      double &beta = (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk];
+      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
+      (first ? dvb_a_ : dvb_b_)[pk] = 0.0;
+      double &beta = (first ? beta_a_ : beta_b_)[pk];
       if (book && beta != 1.0)
       {
         const double e0 = stored_pair_energy(pk);
@@ -823,6 +862,9 @@ namespace dem
     /// The arithmetic of split_pass (Newton's third law for the new totals, DESIGN.md
     /// 3.3) on every pair, applied to the lattice pairs only: no scatter and no
     /// branch, so that it vectorizes
+    /// beta_terms: the uniform parts U and the P dbeta of beta-weighted sides (plane
+    /// strain; both 0 in plane stress, where the loads are left out)
+    template <bool beta_terms>
     DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g, double D)
     {
       const std::uint8_t *__restrict stage = a.stage;
@@ -843,8 +885,9 @@ namespace dem
         const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
         const double inv_den = idv[k];
         const double dr = drv[k], du = duv[k];
-        const double da = D * dsm[pi[k]] * ba[k] + dpu[pi[k]] + dva[k];
-        const double db = D * dsm[pj[k]] * bb[k] + dpu[pj[k]] + dvb[k];
+        double da = D * dsm[pi[k]] * ba[k], db = D * dsm[pj[k]] * bb[k];
+        if constexpr (beta_terms)
+          da += dpu[pi[k]] + dva[k], db += dpu[pj[k]] + dvb[k];
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
         const double de_a = de0[k] + qb * (db - da) * inv_den;
         const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
@@ -876,7 +919,10 @@ namespace dem
                              dvb_a_.data(),   dvb_b_.data(),
                              p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};
-    split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
+    if (prm.plane_state == PlaneState::plane_strain)
+      split_pairs<true>(arrays, np, 2.0 * mc_.G, mc_.D);
+    else
+      split_pairs<false>(arrays, np, 2.0 * mc_.G, mc_.D);
     // the element sums in pair order
     for (std::size_t k = 0; k < np; ++k)
     {

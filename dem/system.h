@@ -207,6 +207,7 @@ namespace dem
     void kinematics_pass();
     void volume_closure_pass();
     bool metric_ln_j(std::size_t k, double &lnj);
+    void metric_inverse(std::size_t k);
     void reset_side_weights(std::size_t k, bool book);
     void split_pass();
     void lattice_traces();
@@ -327,7 +328,9 @@ namespace dem
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
-    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (volume_closure_pass)
+    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j; 0 without beta)
+    Vec metric_inv_;      // 6 per element: metric_ln_j's inverse least-squares matrix
+    std::vector<std::uint8_t> metric_ok_; // 0: metric_inv_ to compute, 1: valid, 2: degenerate
     Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's
