@@ -647,8 +647,7 @@ namespace dem
         // the side keeps carrying beta P (total form, 2026-12-13): the D terms of
         // a side are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With
         // beta dP alone the springs took -P dbeta without strain (the weighted
-        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps). dvb_ of the
-        // sides of elements without beta weights stays 0 (reset_side_weights)
+        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps)
         dv = e.p_side[k] * (beta - slot);
       slot = beta;
     }
@@ -657,9 +656,13 @@ namespace dem
 
   // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family; what
   // changed and why: docs/dem_pair_law.md). The volume change comes from geometry:
-  //  - full linked neighbourhood: least-squares deformation gradient against the
-  //    reference vectors (total form), with the trace closure (plane strain) or the
-  //    kinematic form (plane stress);
+  //  - full linked neighbourhood, plane strain, isotropic reference fabric: the
+  //    split closure (metric volume on the beta weights, the springs' trace change
+  //    on uniform weights; conservative, 2026-12-13);
+  //  - other full linked neighbourhoods: least-squares deformation gradient against
+  //    the reference vectors (total form), with the trace closure (plane strain:
+  //    a welded seventh pair, or a failed metric fit) or the kinematic form (plane
+  //    stress);
   //  - partial neighbourhood in plane strain (free faces): the metric fitted to the
   //    element's own pair lengths, dsm = 2G dlnJ / (3 - D (2 + c)), with the D terms
   //    of its sides weighted by beta_j = (d lnJ / d ln r_j) / w_j so that they are
@@ -673,6 +676,16 @@ namespace dem
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
     const std::size_t n = e.size();
+    // P dbeta of this step's beta-weighted sides (metric_ln_j writes them; plane
+    // strain only). A step that resets the weights of an element keeps what
+    // metric_ln_j wrote: zeroing it there took the plane-strain free collision
+    // from 0.58 % to 1.11 % (Bonds.FreeCollision*, 2026-12-13) -- measured, not
+    // understood (docs/dem_pair_law.md)
+    if (plane_strain)
+    {
+      std::fill(dvb_a_.begin(), dvb_a_.end(), 0.0);
+      std::fill(dvb_b_.begin(), dvb_b_.end(), 0.0);
+    }
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
@@ -737,6 +750,14 @@ namespace dem
           // how the volume term is shared among the sides changes. The trace
           // closure put both on uniform weights: its volume term has no potential,
           // the 1.05 % of the work the plane-strain tension test lost.
+          // The trace the split's repair of side mismatch (left by the returns)
+          // moves across a pair to a non-split neighbour (r_edge_) stays in the
+          // trace: the neighbour's closure does not answer it, and cancelling it
+          // on one side only did work no energy stores (4.2 % of the work in the
+          // sliding test, 1.2 % in the weld shear). Between split elements the
+          // repair is cancelled as in the trace closure; leaving it everywhere
+          // (dU = -A/2, exactly conservative) let the isochoric shear of the free
+          // block build 5.6 % (simple) and 19 % (pure) sigma_y of mean stress.
           dszz = mc_.dszz_coef * dvol;
           double ga, gb, gc;
           reference_fabric(k, ga, gb, gc);
@@ -835,9 +856,7 @@ namespace dem
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
-      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      (first ? dvb_a_ : dvb_b_)[pk] = 0.0;
-      double &beta = (first ? beta_a_ : beta_b_)[pk];
+      double &beta = (static_cast<std::size_t>(p.i[pk]) == k ? beta_a_ : beta_b_)[pk];
       if (book && beta != 1.0)
       {
         const double e0 = stored_pair_energy(pk);
@@ -887,7 +906,10 @@ namespace dem
         const double dr = drv[k], du = duv[k];
         double da = D * dsm[pi[k]] * ba[k], db = D * dsm[pj[k]] * bb[k];
         if constexpr (beta_terms)
-          da += dpu[pi[k]] + dva[k], db += dpu[pj[k]] + dvb[k];
+        {
+          da = da + dpu[pi[k]] + dva[k];
+          db = db + dpu[pj[k]] + dvb[k];
+        }
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
         const double de_a = de0[k] + qb * (db - da) * inv_den;
         const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
@@ -1505,8 +1527,9 @@ namespace dem
       const double area = face_area(k, 1.0);
       // the arm-weighted mean of both ends' beta P + U (pair_pbar), each end
       // at its own weight minus the pair's
-      const double sig = (qa * (e.vol_weight[a] - wk) * (beta_a_[k] * e.p_side[a] + e.p_uni[a]) +
-                          qb * (e.vol_weight[b] - wk) * (beta_b_[k] * e.p_side[b] + e.p_uni[b])) /
+      const double wa = e.vol_weight[a] - wk, wb = e.vol_weight[b] - wk;
+      const double sig = (qa * beta_a_[k] * wa * e.p_side[a] + qb * beta_b_[k] * wb * e.p_side[b] +
+                          (qa * wa * e.p_uni[a] + qb * wb * e.p_uni[b])) /
                          (qa + qb) * area;
       const double fx = sig * p.nx[k], fy = sig * p.ny[k];
       e.fx[a] += fx, e.fy[a] += fy, e.fx[b] -= fx, e.fy[b] -= fy;

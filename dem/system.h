@@ -264,7 +264,9 @@ namespace dem
     double pair_pbar(std::size_t k, double pa, double pb, double ua, double ub) const
     {
       const double qa = p.q_ij[k], qb = p.q_ji[k];
-      return (qa * (beta_a_[k] * pa + ua) + qb * (beta_b_[k] * pb + ub)) / (qa + qb);
+      // (U added last: with U = 0, as everywhere in plane stress, the sum rounds as
+      // it did before U existed)
+      return (qa * beta_a_[k] * pa + qb * beta_b_[k] * pb + (qa * ua + qb * ub)) / (qa + qb);
     }
     double correct_side(int el, double nx, double ny, double &sig, double &tau,
                         bool shift = true) const;
@@ -328,7 +330,7 @@ namespace dem
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
-    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j; 0 without beta)
+    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
     Vec metric_inv_;      // 6 per element: metric_ln_j's inverse least-squares matrix
     std::vector<std::uint8_t> metric_ok_; // 0: metric_inv_ to compute, 1: valid, 2: degenerate
     Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)
