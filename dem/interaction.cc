@@ -299,7 +299,8 @@ namespace dem
     const double nx = p.nx[k], ny = p.ny[k];
     double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
     const double pa1 = lattice ? e.p_side[a] : 0.0, pb1 = lattice ? e.p_side[b] : 0.0;
-    // (U does not change in the return: the trial's is the stored one)
+    // (U, the split closure's uniform part, does not change in the return: the
+    // trial's is the stored one)
     const double ua1 = lattice ? e.p_uni[a] : 0.0, ub1 = lattice ? e.p_uni[b] : 0.0;
     const bool mapped =
         map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;

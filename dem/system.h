@@ -108,8 +108,9 @@ namespace dem
     pairs = 0,         ///< pair-based (kinematic closure)
     least_squares = 1, ///< LS deformation gradient of a full neighbourhood
     metric = 2,        ///< metric fitted to own pair lengths (free faces, plane strain)
-    split = 3          ///< full neighbourhood, plane strain: metric volume on beta weights,
-                       ///< the springs' trace on uniform weights (docs/dem_pair_law.md)
+    split = 3          ///< full neighbourhood with an isotropic reference fabric, plane
+                       ///< strain: metric volume on beta weights, the springs' trace on
+                       ///< uniform weights (docs/dem_pair_law.md)
   };
 
   /// The closures whose D terms act on the per-side weights beta (metric_ln_j)
@@ -330,7 +331,7 @@ namespace dem
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
-    Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric elements)
+    Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric and split elements)
     Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
     Vec metric_inv_;      // 6 per element: metric_ln_j's inverse least-squares matrix
     std::vector<std::uint8_t> metric_ok_; // 0: metric_inv_ to compute, 1: valid, 2: degenerate
