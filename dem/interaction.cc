@@ -299,8 +299,6 @@ namespace dem
     const double nx = p.nx[k], ny = p.ny[k];
     double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
     const double pa1 = lattice ? e.p_side[a] : 0.0, pb1 = lattice ? e.p_side[b] : 0.0;
-    // (U, the split closure's uniform part, does not change in the return: the
-    // trial's is the stored one)
     const double ua1 = lattice ? e.p_uni[a] : 0.0, ub1 = lattice ? e.p_uni[b] : 0.0;
     const bool mapped =
         map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
@@ -308,7 +306,9 @@ namespace dem
     if (mapped)
     {
       const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
-      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, ua1, ub1, tf);
+      const double ua0 = lattice ? u_trial_[a] : 0.0, ub0 = lattice ? u_trial_[b] : 0.0;
+      const double pam = lattice ? p_map_[a] : 0.0, pbm = lattice ? p_map_[b] : 0.0;
+      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, ua0, ub0, tf);
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       // contact and partial sides take the element's deviatoric scaling b but not
       // its shift a = sigma_m (1 - M): they carry no volumetric part P (no D terms),
@@ -330,8 +330,8 @@ namespace dem
       const double kk = partial ? p.k_link[k] : 1.0;
       const double kn = partial && sa + sb > 0.0 ? kk : 1.0;
       energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf) -
-                        pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pa1,
-                                    pb0 - pb1, 0.0, 0.0, 0.0) +
+                        pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pam,
+                                    pb0 - pbm, 0.0, 0.0, 0.0) + // the map's (as linked pairs)
                         aa * ab / (aa + ab) * (kn * ds * ds + kk * dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;

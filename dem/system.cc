@@ -190,7 +190,7 @@ namespace dem
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
     acc_b_.assign(n, LeastSquaresSums{});
-    for (Vec *v : {&jr_, &p_trial_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
+    for (Vec *v : {&jr_, &p_trial_, &u_trial_, &p_map_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
     update_topology();
@@ -656,9 +656,9 @@ namespace dem
 
   // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family; what
   // changed and why: docs/dem_pair_law.md). The volume change comes from geometry:
-  //  - full linked neighbourhood, plane strain, isotropic reference fabric: the
-  //    split closure (metric volume on the beta weights, the springs' trace change
-  //    on uniform weights; conservative, 2026-12-13);
+  //  - full linked neighbourhood with an isotropic reference fabric: the split
+  //    closure (metric volume on the beta weights, the springs' trace change on
+  //    uniform weights; 2026-12-13; plane stress since the same day);
   //  - other full linked neighbourhoods: least-squares deformation gradient against
   //    the reference vectors (total form), with the trace closure (plane strain:
   //    a welded seventh pair, or a failed metric fit) or the kinematic form (plane
@@ -676,16 +676,12 @@ namespace dem
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
     const std::size_t n = e.size();
-    // P dbeta of this step's beta-weighted sides (metric_ln_j writes them; plane
-    // strain only). A step that resets the weights of an element keeps what
+    // P dbeta of this step's beta-weighted sides (metric_ln_j writes them). A step that resets the weights of an element keeps what
     // metric_ln_j wrote: zeroing it there took the plane-strain free collision
     // from 0.58 % to 1.11 % (Bonds.FreeCollision*, 2026-12-13) -- measured, not
     // understood (docs/dem_pair_law.md)
-    if (plane_strain)
-    {
-      std::fill(dvb_a_.begin(), dvb_a_.end(), 0.0);
-      std::fill(dvb_b_.begin(), dvb_b_.end(), 0.0);
-    }
+    std::fill(dvb_a_.begin(), dvb_a_.end(), 0.0);
+    std::fill(dvb_b_.begin(), dvb_b_.end(), 0.0);
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
@@ -697,10 +693,11 @@ namespace dem
       // with a welded seventh pair keeps the pair-based closure there
       if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && det_r > 0.0)
       {
-        // plane strain, isotropic reference fabric (a full hexagon): the split
-        // closure with the metric volume; the trace closure where the metric fit or
-        // its weights fail, or a welded seventh pair makes G anisotropic
-        if (plane_strain && isotropic_fabric(gxx_[k], gxy_[k], gyy_[k]) && metric_ln_j(k, lnj))
+        // isotropic reference fabric (a full hexagon): the split closure with the
+        // metric volume; where the metric fit or its weights fail, or a welded
+        // seventh pair makes G anisotropic, the trace closure (plane strain) or the
+        // kinematic form (plane stress)
+        if (isotropic_fabric(gxx_[k], gxy_[k], gyy_[k]) && metric_ln_j(k, lnj))
           measure = VolumeMeasure::split;
         else
         {
@@ -759,10 +756,18 @@ namespace dem
           // (dU = -A/2, exactly conservative) let the isochoric shear of the free
           // block build 5.6 % (simple) and 19 % (pure) sigma_y of mean stress.
           dszz = mc_.dszz_coef * dvol;
-          double cd;
-          const double dtr = trial_trace_change(k, cd);
           dsm = no_d ? 0.0 : split_kj() * dvol / D;
-          dpu = no_d ? 0.0 : -0.5 * (dtr - r_edge_[k]);
+          if (plane_strain)
+          {
+            double cd;
+            const double dtr = trial_trace_change(k, cd);
+            dpu = no_d ? 0.0 : -0.5 * (dtr - r_edge_[k]);
+          }
+          else
+            // plane stress: the kinematic form's spring term (A, not the trial
+            // trace, which would cancel the repair of the mismatch the sigma_zz = 0
+            // correction leaves: the ratchet described below)
+            dpu = no_d ? 0.0 : -0.5 * A;
         }
         else if (plane_strain)
         {
@@ -885,9 +890,6 @@ namespace dem
     /// The arithmetic of split_pass (Newton's third law for the new totals, DESIGN.md
     /// 3.3) on every pair, applied to the lattice pairs only: no scatter and no
     /// branch, so that it vectorizes
-    /// beta_terms: the uniform parts U and the P dbeta of beta-weighted sides (plane
-    /// strain; both 0 in plane stress, where the loads are left out)
-    template <bool beta_terms>
     DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g, double D)
     {
       const std::uint8_t *__restrict stage = a.stage;
@@ -908,12 +910,9 @@ namespace dem
         const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
         const double inv_den = idv[k];
         const double dr = drv[k], du = duv[k];
-        double da = D * dsm[pi[k]] * ba[k], db = D * dsm[pj[k]] * bb[k];
-        if constexpr (beta_terms)
-        {
-          da = da + dpu[pi[k]] + dva[k];
-          db = db + dpu[pj[k]] + dvb[k];
-        }
+        // the D terms: beta P, the uniform part U and P dbeta (split and metric closures)
+        const double da = D * dsm[pi[k]] * ba[k] + dpu[pi[k]] + dva[k];
+        const double db = D * dsm[pj[k]] * bb[k] + dpu[pj[k]] + dvb[k];
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
         const double de_a = de0[k] + qb * (db - da) * inv_den;
         const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
@@ -945,10 +944,7 @@ namespace dem
                              dvb_a_.data(),   dvb_b_.data(),
                              p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};
-    if (prm.plane_state == PlaneState::plane_strain)
-      split_pairs<true>(arrays, np, 2.0 * mc_.G, mc_.D);
-    else
-      split_pairs<false>(arrays, np, 2.0 * mc_.G, mc_.D);
+    split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
     // the element sums in pair order
     for (std::size_t k = 0; k < np; ++k)
     {
@@ -1134,11 +1130,27 @@ namespace dem
             (vm != static_cast<std::uint8_t>(VolumeMeasure::least_squares) &&
              vm != static_cast<std::uint8_t>(VolumeMeasure::split)) ||
             std::abs(p0 + u + padd - p_anchor) > 0.5 * material.yield_stress;
-        const double p1 = reanchor ? p_anchor - u : p0 + padd;
+        double p1 = reanchor ? p_anchor - u : p0 + padd, u1 = u;
+        if (plane_stress && vm == static_cast<std::uint8_t>(VolumeMeasure::split))
+        {
+          // the split closure in plane stress: P and U both carry the plastic area
+          // change (P through lnJ, U through the pair strains), so both are
+          // re-anchored, in the ratio of a uniform elastic dilatation,
+          // P : U = k_J : -G (P + U = the anchor); with P alone re-anchored they grew
+          // apart and their energies cancelled (negative elastic energy in tension)
+          const double kj = split_kj(), den = kj - c.G;
+          p1 = std::abs(den) > 1e-12 * kj ? p_anchor * kj / den : 0.0;
+          u1 = std::abs(den) > 1e-12 * kj ? -p_anchor * c.G / den : 0.0;
+        }
         energy.plastic += e.volume0[k] * element_j(k) *
                           (volumetric_energy_density(k, p0, u, tszz_[k]) -
-                           volumetric_energy_density(k, p1, u, szz));
+                           volumetric_energy_density(k, p1, u1, szz));
+        // P as the map left it, before the re-anchor: the backward-Euler booking of the
+        // pair springs (correction_force_pass) takes the energy of the correction
+        // from the map alone
+        p_map_[k] = p0 + padd;
         e.p_side[k] = p1;
+        e.p_uni[k] = u1;
       }
     }
     e.sxx[k] = sxx, e.syy[k] = syy, e.sxy[k] = sxy, e.szz[k] = szz;
@@ -1222,6 +1234,8 @@ namespace dem
     const std::size_t n = e.size();
     std::copy_n(lat_tr_.begin(), n, lat_trace_.begin());
     std::copy_n(e.p_side.begin(), n, p_trial_.begin());
+    std::copy_n(e.p_uni.begin(), n, u_trial_.begin());
+    std::copy_n(e.p_side.begin(), n, p_map_.begin());
     std::fill_n(map_a_.begin(), n, 0.0);
     std::fill_n(map_b_.begin(), n, 1.0);
     constexpr std::size_t chunk = 256;
@@ -1421,9 +1435,8 @@ namespace dem
         }
         const double nx = p.nx[k], ny = p.ny[k];
         double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-        // (U does not change in the return: the trial's is the stored one)
-        const double ua = e.p_uni[a], ub = e.p_uni[b];
-        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b], ua, ub);
+        const double spring0 =
+            pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b], u_trial_[a], u_trial_[b]);
         const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
         p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
         p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
@@ -1448,9 +1461,20 @@ namespace dem
         // (all per reference volume, times the J of the pair's forces; added to
         // energy.plastic in step 3, in pair order)
         plc[o] =
-            pair_j(k) * (spring0 - pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b], ua, ub) -
+            pair_j(k) * (spring0 -
+                         pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b], e.p_uni[a],
+                                            e.p_uni[b]) -
+                         // the correction's own energy: the map's change of the sides
+                         // and of P (p_map_), not the re-anchor of P and U. A re-anchor
+                         // is a re-measure of the volumetric part, not the trial's
+                         // overshoot; taken as a correction it dropped 7.6e-12 J in one
+                         // step of the plane-stress weld shear, where an element that
+                         // had been elastic since the slide yielded again with P + U
+                         // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of
+                         // the work; the collision 1.3 % -> 0.57 %)
                          pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            p_trial_[a] - e.p_side[a], p_trial_[b] - e.p_side[b], 0.0, 0.0) +
+                                            p_trial_[a] - p_map_[a], p_trial_[b] - p_map_[b],
+                                            0.0, 0.0) +
                          aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
         p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
         // Eq. 6: breaking begins (apply_bond_events)

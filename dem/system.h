@@ -108,9 +108,9 @@ namespace dem
     pairs = 0,         ///< pair-based (kinematic closure)
     least_squares = 1, ///< LS deformation gradient of a full neighbourhood
     metric = 2,        ///< metric fitted to own pair lengths (free faces, plane strain)
-    split = 3          ///< full neighbourhood with an isotropic reference fabric, plane
-                       ///< strain: metric volume on beta weights, the springs' trace on
-                       ///< uniform weights (docs/dem_pair_law.md)
+    split = 3          ///< full neighbourhood with an isotropic reference fabric: metric
+                       ///< volume on beta weights, the springs' trace on uniform weights
+                       ///< (docs/dem_pair_law.md)
   };
 
   /// The closures whose D terms act on the per-side weights beta (metric_ln_j)
@@ -327,7 +327,8 @@ namespace dem
     std::vector<LeastSquaresSums> acc_b_;
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
-    Vec dsm_, dpu_, map_a_, map_b_, jr_, p_trial_; // dpu_: this step's change of p_uni
+    Vec dsm_, dpu_, map_a_, map_b_, jr_; // dpu_: this step's change of p_uni
+    Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace
 {
@@ -395,16 +394,12 @@ namespace
     // 6000 steps of ~1e-16 relative sums)
     EXPECT_LT(worst_p, 1e-12);
     // the issue: 1 % (of the initial kinetic energy, the work done on the bodies).
-    // KNOWN GAP (plane stress; the issue asks for the balance without naming the
-    // state): 1.3 % here (1.2 % when plane stress booked the plastic drop, before
-    // 2026-12-13). Without welding and fracture the same impact closed to 0.38 %,
-    // with welding alone 0.99 %. Plane strain: 0.84 % here. At 2 x 30 m/s (by hand):
-    // plane stress 1.5 % (8.4 % with the drop booking), plane strain 2.2 %.
-    if (ps == PlaneState::plane_stress && worst_e >= 0.01 && !std::getenv("FDC_KNOWN_GAPS"))
-      std::printf("KNOWN GAP plane stress collision: worst |E - E0| / E0 = %.3g (limit 0.01)\n",
-                  worst_e);
-    else
-      EXPECT_LT(worst_e, 0.01);
+    // Measured 2026-12-13 with the split closure in both plane states and the
+    // re-anchor kept out of the backward-Euler correction: plane stress 0.57 %, plane
+    // strain 0.91 % (before: 1.3 %, a known gap, and 0.84 %, with the trace closure
+    // and the kinematic form). At 2 x 30 m/s (by hand, before): plane stress 1.5 %,
+    // plane strain 2.2 %.
+    EXPECT_LT(worst_e, 0.01);
   }
 
   INSTANTIATE_TEST_SUITE_P(PlaneState, Bonds,

@@ -130,10 +130,10 @@ TEST(Energy, PlasticityBalanceClosesWithinOnePercentOfWork)
         name(ps), res.rows.back().strain, e.external, e.kinetic, e.elastic, e.plastic, e.damping,
         rel, worst, e.plastic / e.external, res.summary.steps, e.closure, e.closure / e.external);
     // issue 2: the balance closes within 1 % of the external work. Measured
-    // 2026-12-13: plane strain 2.6e-6 with the split closure (1.001e-2 with the
-    // trace closure, whose volume term had no potential), plane stress 7.7e-3 (the
-    // kinematic form's volume term on uniform weights, the closure-work diagnostic
-    // 0.75 %; docs/dem_pair_law.md). The Verlet floor of the elastic tests is ~2e-4.
+    // 2026-12-13 with the split closure (docs/dem_pair_law.md): plane stress 9.8e-6,
+    // plane strain 4.0e-5; before, 7.7e-3 with the kinematic form and 1.001e-2 with
+    // the trace closure, whose volume terms on uniform weights had no potential. The
+    // Verlet floor of the elastic tests is ~2e-4.
     EXPECT_LT(rel, 0.01) << name(ps);
     // the test is meaningful only if plastic dissipation dominates the work
     // (at 3 % strain, ~10x the yield strain, plastic work is ~90 % of the total)

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace
 {
@@ -93,19 +92,16 @@ namespace
     EXPECT_GT(s.failure_strain, s.strain_at_ultimate);
     EXPECT_GE(softening_rows, 20u);
     EXPECT_LT(final_stress, 0.05 * s.ultimate_stress);
-    // the balance with fracture (the issue: 1 % of the work). KNOWN GAP (issue 2):
-    // the geometric mean-stress closure does work it does not store at finite
-    // plastic strain (diagnostic `closure`, 1.0-1.2 % here); with it added back the
-    // fracture, friction and re-measure bookkeeping closes within 1 %
+    // the balance with fracture (the issue: 1 % of the work). Measured 2026-12-13
+    // with the split closure: plane stress -0.17 %, plane strain -0.64 % (before,
+    // with the kinematic form and the trace closure: -1.34 %, a known gap, and
+    // -0.56 %). The closure diagnostic (what the remaining non-conservative closure
+    // terms do: 0 in plane stress, the split's U repair 0.81 % in plane strain) with
+    // the balance closes within 1 % too
     const double bal = r.rows.back().energy.balance() / s.max_work;
     const double clo = r.rows.back().energy.closure / s.max_work;
     EXPECT_LT(std::abs(bal + clo), 0.01);
-    if (std::abs(bal) >= 0.01 && !std::getenv("FDC_KNOWN_GAPS"))
-      std::printf("KNOWN GAP %s: |balance| / work = %.3g (limit 0.01), closure work %.3g\n",
-                  ps == PlaneState::plane_stress ? "plane stress" : "plane strain", std::abs(bal),
-                  clo);
-    else
-      EXPECT_LT(std::abs(bal), 0.01);
+    EXPECT_LT(std::abs(bal), 0.01);
     EXPECT_GT(s.fracture_energy, 0.0);
   }
 
