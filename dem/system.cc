@@ -578,9 +578,11 @@ namespace dem
     if (metric_ok_[k] != 1)
       return false;
     // the element's lattice pairs: index, r^2, phi and which end k is (at most 32)
+    // (the side's weight, beta and P dbeta slots by pointer: one array each)
     std::size_t idx[32];
     double r2s[32], ph[32][3];
-    bool firsts[32];
+    const double *ws[32];
+    double *bs[32], *dvs[32];
     double rhs[3] = {0, 0, 0};
     std::size_t nb = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
@@ -594,7 +596,11 @@ namespace dem
       ph[nb][0] = X * X, ph[nb][1] = 2 * X * Y, ph[nb][2] = Y * Y;
       for (int u = 0; u < 3; ++u)
         rhs[u] += ph[nb][u] * r2;
-      idx[nb] = pk, r2s[nb] = r2, firsts[nb] = static_cast<std::size_t>(p.i[pk]) == k;
+      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
+      idx[nb] = pk, r2s[nb] = r2;
+      ws[nb] = (first ? pw_a_ : pw_b_).data() + pk;
+      bs[nb] = (first ? beta_a_ : beta_b_).data() + pk;
+      dvs[nb] = (first ? dvb_a_ : dvb_b_).data() + pk;
       ++nb;
     }
     const double *mi = &metric_inv_[6 * k];
@@ -622,34 +628,33 @@ namespace dem
     double betas[32];
     for (std::size_t o = 0; o < nb; ++o)
     {
-      const std::size_t pk = idx[o];
       const double dl = r2s[o] * (mg[0] * ph[o][0] + mg[1] * ph[o][1] + mg[2] * ph[o][2]);
-      const double beta = dl / (firsts[o] ? pw_a_[pk] : pw_b_[pk]);
+      const double beta = dl / *ws[o];
       if (!(beta >= 0.0 && beta <= 4.0))
         return false;
       betas[o] = beta;
     }
+    if (fresh_metric_[k])
+    {
+      // the weights go live: book the re-measured spring energy
+      for (std::size_t o = 0; o < nb; ++o)
+      {
+        const double e0 = stored_pair_energy(idx[o]);
+        *bs[o] = betas[o];
+        energy.remeasure += e0 - stored_pair_energy(idx[o]);
+        *dvs[o] = 0.0;
+      }
+      return true;
+    }
+    // the side keeps carrying beta P (total form, 2026-12-13): the D terms of a side
+    // are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With beta dP
+    // alone the springs took -P dbeta without strain (the weighted lattice, elastic,
+    // drifted 1.9e-3 of its energy in 8000 steps)
+    const double P = e.p_side[k];
     for (std::size_t o = 0; o < nb; ++o)
     {
-      const std::size_t pk = idx[o];
-      const double beta = betas[o];
-      double &slot = (firsts[o] ? beta_a_ : beta_b_)[pk];
-      double &dv = (firsts[o] ? dvb_a_ : dvb_b_)[pk];
-      if (fresh_metric_[k])
-      {
-        // the weights go live: book the re-measured spring energy
-        const double e0 = stored_pair_energy(pk);
-        slot = beta;
-        energy.remeasure += e0 - stored_pair_energy(pk);
-        dv = 0.0;
-      }
-      else
-        // the side keeps carrying beta P (total form, 2026-12-13): the D terms of
-        // a side are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With
-        // beta dP alone the springs took -P dbeta without strain (the weighted
-        // lattice, elastic, drifted 1.9e-3 of its energy in 8000 steps)
-        dv = e.p_side[k] * (beta - slot);
-      slot = beta;
+      *dvs[o] = P * (betas[o] - *bs[o]);
+      *bs[o] = betas[o];
     }
     return true;
   }
