@@ -139,8 +139,8 @@ namespace dem
       std::size_t m = 0;
       for (std::size_t k = 0; k < np; ++k)
         if (keep[k])
-          beta_a_[m] = beta_a_[k], beta_b_[m] = beta_b_[k], dvb_a_[m] = dvb_a_[k],
-          dvb_b_[m] = dvb_b_[k], ++m;
+          beta_a_[m] = beta_a_[k], beta_b_[m] = beta_b_[k], ++m;
+      // (dvb_a_ / dvb_b_ need no moving: volume_closure_pass fills them every step)
       for (Vec *v : {&beta_a_, &beta_b_, &dvb_a_, &dvb_b_})
         v->resize(m);
     }

@@ -50,19 +50,6 @@ namespace dem
              A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
     }
 
-    // x = M^-1 b by Cramer's rule, given det(M)
-    inline void solve3(const double M[3][3], const double b[3], double det, double x[3])
-    {
-      for (int u = 0; u < 3; ++u)
-      {
-        double A[3][3];
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            A[i][j] = j == u ? b[i] : M[i][j];
-        x[u] = det3(A) / det;
-      }
-    }
-
     inline double von_mises(double sxx, double syy, double sxy, double szz)
     {
       const double m = (sxx + syy + szz) / 3.0;
@@ -717,16 +704,18 @@ namespace dem
       const std::uint8_t now = static_cast<std::uint8_t>(measure);
       // the energy the change of measure re-measures (booked below)
       const double e_prev = previous != now ? volumetric_energy_density(k, e.p_side[k], e.p_uni[k], e.szz[k]) : 0.0;
-      if (beta_weighted(previous) && !beta_weighted(now))
-        reset_side_weights(k, true);
-      if (previous == static_cast<std::uint8_t>(VolumeMeasure::split) && measure != VolumeMeasure::split)
+      // leaving a beta-weighted closure: the weights back at 1, the spring energy
+      // that re-measures booked; a split element's sides carry beta P + U, with the
+      // weights at 1 that is P + U (the fold comes after the reset, which measures
+      // the springs with U still apart)
+      if (beta_weighted(previous) && previous != now)
       {
-        // the sides carry beta P + U; with the weights back at 1 that is P + U
-        // (the spring energy this changes is booked by reset_side_weights)
-        if (beta_weighted(now))
-          reset_side_weights(k, true);
-        e.p_side[k] += e.p_uni[k];
-        e.p_uni[k] = 0.0;
+        reset_side_weights(k, true);
+        if (previous == static_cast<std::uint8_t>(VolumeMeasure::split))
+        {
+          e.p_side[k] += e.p_uni[k];
+          e.p_uni[k] = 0.0;
+        }
       }
       double dpu = 0.0;
 
@@ -800,12 +789,13 @@ namespace dem
       }
       else
       {
-        if (beta_weighted(previous) || beta_weighted(now))
+        if (beta_weighted(now))
         {
           // the pair-based closure acts with uniform weights; weights written by
-          // metric_ln_j this step were never live
-          reset_side_weights(k, beta_weighted(previous));
-          fresh_metric_[k] = beta_weighted(now);
+          // metric_ln_j this step were never live (a beta-weighted previous closure
+          // was reset above)
+          reset_side_weights(k, false);
+          fresh_metric_[k] = 1;
         }
         dsm = A / (3.0 - D * (f + mc_.c_zz));
         dszz = mc_.c_zz * D * dsm;
