@@ -233,7 +233,7 @@ namespace dem
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
     metric_ok_.assign(n, 0);
-    metric_inv_.resize(6 * n);
+    metric_n_.assign(n, 0);
     fresh_metric_.resize(n, 0);
     elem_pair_start_.assign(n + 1, 0);
     for (std::size_t k = 0; k < np; ++k)
@@ -241,6 +241,7 @@ namespace dem
     for (std::size_t k = 0; k < n; ++k)
       elem_pair_start_[k + 1] += elem_pair_start_[k];
     elem_pairs_.assign(elem_pair_start_[n], 0);
+    metric_slots_.assign(elem_pair_start_[n], MetricSlot{});
     {
       std::vector<std::size_t> fill(elem_pair_start_.begin(), elem_pair_start_.end() - 1);
       for (std::size_t k = 0; k < np; ++k)
@@ -517,13 +518,17 @@ namespace dem
     }
   }
 
-  // The inverse of the least-squares matrix M = sum phi phi^T, phi = (X^2, 2XY, Y^2),
-  // of element k's lattice pairs' reference vectors (metric_ln_j): cached, since it
-  // changes only with the lattice (lattice_add and update_topology clear the cache).
+  // The rows psi_j = M^-1 phi_j of element k's metric fit (metric_ln_j), M = sum phi
+  // phi^T, phi = (X^2, 2XY, Y^2) of its lattice pairs' reference vectors: cached, since
+  // they change only with the lattice (lattice_add and update_topology clear the
+  // cache), and laid out per element so that the fit reads them in one stream.
+  // (Until 2026-12-13 the cache held M^-1 and the fit gathered each pair's reference
+  // vector every step: ~560 instructions per element and step. The sums now run as
+  // sum psi_j r_j^2 instead of M^-1 sum phi_j r_j^2, equal but for rounding.)
   void System::metric_inverse(std::size_t k)
   {
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    int count = 0;
+    std::size_t count = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
@@ -537,20 +542,38 @@ namespace dem
       ++count;
     }
     metric_ok_[k] = 2;
-    if (count < 3)
+    metric_n_[k] = 0;
+    // at most 32 lattice pairs (a fit with more is not attempted)
+    if (count < 3 || count > 32)
       return;
     const double det = det3(M);
     const double scale = M[0][0] + M[1][1] + M[2][2];
     if (std::abs(det) < 1e-6 * scale * scale * scale)
       return;
-    double *mi = &metric_inv_[6 * k];
     // the symmetric inverse by cofactors: (0,0) (0,1) (0,2) (1,1) (1,2) (2,2)
+    double mi[6];
     mi[0] = (M[1][1] * M[2][2] - M[1][2] * M[2][1]) / det;
     mi[1] = (M[0][2] * M[2][1] - M[0][1] * M[2][2]) / det;
     mi[2] = (M[0][1] * M[1][2] - M[0][2] * M[1][1]) / det;
     mi[3] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) / det;
     mi[4] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) / det;
     mi[5] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) / det;
+    MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (!in_lattice(p.stage[pk]))
+        continue;
+      const double X = p.xref[pk], Y = p.yref[pk];
+      const double b[3] = {X * X, 2 * X * Y, Y * Y};
+      MetricSlot &s = *slot++;
+      s.psi0 = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
+      s.psi1 = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
+      s.psi2 = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
+      s.pair = static_cast<std::uint32_t>(pk);
+      s.second = static_cast<std::size_t>(p.i[pk]) == k ? 0u : 1u;
+    }
+    metric_n_[k] = static_cast<std::uint8_t>(count);
     metric_ok_[k] = 1;
   }
 
@@ -564,72 +587,48 @@ namespace dem
       metric_inverse(k);
     if (metric_ok_[k] != 1)
       return false;
-    // the element's lattice pairs: index, r^2, phi and which end k is (at most 32)
-    // (the side's weight, beta and P dbeta slots by pointer: one array each)
-    std::size_t idx[32];
-    double r2s[32], ph[32][3];
-    const double *ws[32];
-    double *bs[32], *dvs[32];
-    double rhs[3] = {0, 0, 0};
-    std::size_t nb = 0;
-    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    const MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
+    const std::size_t nb = metric_n_[k];
+    // C = sum psi_j r_j^2
+    double r2s[32];
+    double c[3] = {0, 0, 0};
+    for (std::size_t o = 0; o < nb; ++o)
     {
-      const std::size_t pk = elem_pairs_[q];
-      if (!in_lattice(p.stage[pk]))
-        continue;
-      if (nb == 32)
-        return false;
-      const double X = p.xref[pk], Y = p.yref[pk], r2 = p.r[pk] * p.r[pk];
-      ph[nb][0] = X * X, ph[nb][1] = 2 * X * Y, ph[nb][2] = Y * Y;
-      for (int u = 0; u < 3; ++u)
-        rhs[u] += ph[nb][u] * r2;
-      const bool first = static_cast<std::size_t>(p.i[pk]) == k;
-      idx[nb] = pk, r2s[nb] = r2;
-      ws[nb] = (first ? pw_a_ : pw_b_).data() + pk;
-      bs[nb] = (first ? beta_a_ : beta_b_).data() + pk;
-      dvs[nb] = (first ? dvb_a_ : dvb_b_).data() + pk;
-      ++nb;
+      const double r = p.r[slot[o].pair], r2 = r * r;
+      r2s[o] = r2;
+      c[0] += slot[o].psi0 * r2, c[1] += slot[o].psi1 * r2, c[2] += slot[o].psi2 * r2;
     }
-    const double *mi = &metric_inv_[6 * k];
-    auto apply = [mi](const double b[3], double x[3])
-    {
-      x[0] = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
-      x[1] = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
-      x[2] = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
-    };
-    double c[3];
-    apply(rhs, c);
     const double detc = c[0] * c[2] - c[1] * c[1];
     if (!(detc > 0))
       return false;
     lnj = 0.5 * std::log(detc);
     const double g[3] = {c[2] / detc, -2.0 * c[1] / detc, c[0] / detc};
-    double mg[3];
-    apply(g, mg);
     // per-side weights beta_j = (d lnJ / d ln r_j) / w_j of the D terms, so that the
     // volumetric pair forces are the gradient of a function of lnJ (1 for the full
-    // reference hexagon). A fit whose weights leave [0, 4] is too ill-conditioned to
-    // carry the D terms (three nearly collinear links gave weights that put 1e15 Pa
-    // into the sides of a debris element when a pair left the lattice): the
-    // pair-based closure then.
+    // reference hexagon); d lnJ / d ln r_j = r_j^2 g . psi_j. A fit whose weights
+    // leave [0, 4] is too ill-conditioned to carry the D terms (three nearly collinear
+    // links gave weights that put 1e15 Pa into the sides of a debris element when a
+    // pair left the lattice): the pair-based closure then.
     double betas[32];
     for (std::size_t o = 0; o < nb; ++o)
     {
-      const double dl = r2s[o] * (mg[0] * ph[o][0] + mg[1] * ph[o][1] + mg[2] * ph[o][2]);
-      const double beta = dl / *ws[o];
+      const MetricSlot &s = slot[o];
+      const double dl = r2s[o] * (g[0] * s.psi0 + g[1] * s.psi1 + g[2] * s.psi2);
+      const double beta = dl / (s.second ? pw_b_ : pw_a_)[s.pair];
       if (!(beta >= 0.0 && beta <= 4.0))
         return false;
       betas[o] = beta;
     }
+    auto side = [&](Vec &a, Vec &b, std::size_t o) -> double & { return (slot[o].second ? b : a)[slot[o].pair]; };
     if (fresh_metric_[k])
     {
       // the weights go live: book the re-measured spring energy
       for (std::size_t o = 0; o < nb; ++o)
       {
-        const double e0 = stored_pair_energy(idx[o]);
-        *bs[o] = betas[o];
-        energy.remeasure += e0 - stored_pair_energy(idx[o]);
-        *dvs[o] = 0.0;
+        const double e0 = stored_pair_energy(slot[o].pair);
+        side(beta_a_, beta_b_, o) = betas[o];
+        energy.remeasure += e0 - stored_pair_energy(slot[o].pair);
+        side(dvb_a_, dvb_b_, o) = 0.0;
       }
       return true;
     }
@@ -640,8 +639,9 @@ namespace dem
     const double P = e.p_side[k];
     for (std::size_t o = 0; o < nb; ++o)
     {
-      *dvs[o] = P * (betas[o] - *bs[o]);
-      *bs[o] = betas[o];
+      double &beta = side(beta_a_, beta_b_, o);
+      side(dvb_a_, dvb_b_, o) = P * (betas[o] - beta);
+      beta = betas[o];
     }
     return true;
   }

@@ -334,8 +334,17 @@ namespace dem
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric and split elements)
     Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
-    Vec metric_inv_;      // 6 per element: metric_ln_j's inverse least-squares matrix
-    std::vector<std::uint8_t> metric_ok_; // 0: metric_inv_ to compute, 1: valid, 2: degenerate
+    /// One lattice pair of an element's metric fit (metric_ln_j): psi = M^-1 phi, the
+    /// pair's row of the fit's pseudo-inverse (phi = (X^2, 2XY, Y^2) of its reference
+    /// vector), the pair and which end the element is
+    struct MetricSlot
+    {
+      double psi0 = 0, psi1 = 0, psi2 = 0;
+      std::uint32_t pair = 0, second = 0;
+    };
+    std::vector<MetricSlot> metric_slots_; // laid out as elem_pairs_ (the first metric_n_)
+    std::vector<std::uint8_t> metric_n_;   // lattice pairs of each element's fit
+    std::vector<std::uint8_t> metric_ok_; // 0: metric_slots_ to compute, 1: valid, 2: degenerate
     Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's

@@ -50,7 +50,7 @@ namespace dem
     ar(fab_f_), ar(rxx_), ar(rxy_), ar(ryy_), ar(gxx_), ar(gxy_), ar(gyy_);
     ar(dsm_), ar(dpu_), ar(map_a_), ar(map_b_), ar(jr_), ar(p_trial_), ar(u_trial_), ar(p_map_);
     ar(lat_tr_), ar(lat_f_), ar(lat_trace_), ar(pw_a_), ar(pw_b_), ar(pc_), ar(beta_a_), ar(beta_b_);
-    ar(dvb_a_), ar(dvb_b_), ar(r_edge_), ar(metric_inv_), ar(metric_ok_);
+    ar(dvb_a_), ar(dvb_b_), ar(r_edge_), ar(metric_slots_), ar(metric_n_), ar(metric_ok_);
     ar(elem_pair_start_), ar(elem_pairs_), ar(mixed_pairs_);
     ar(tsxx_), ar(tsyy_), ar(tsxy_), ar(tszz_), ar(nlinked_), ar(fresh_metric_);
     ar.section("contacts");
