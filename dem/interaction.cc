@@ -140,7 +140,7 @@ namespace dem
       for (std::size_t k = 0; k < np; ++k)
         if (keep[k])
           beta_a_[m] = beta_a_[k], beta_b_[m] = beta_b_[k], ++m;
-      // (dvb_a_ / dvb_b_ need no moving: volume_closure_pass fills them every step)
+      // (dvb_a_ / dvb_b_ need no moving: they are zero between steps, split_pairs)
       for (Vec *v : {&beta_a_, &beta_b_, &dvb_a_, &dvb_b_})
         v->resize(m);
     }

@@ -668,12 +668,12 @@ namespace dem
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
     const std::size_t n = e.size();
-    // P dbeta of this step's beta-weighted sides (metric_ln_j writes them). A step that resets the weights of an element keeps what
-    // metric_ln_j wrote: zeroing it there took the plane-strain free collision
-    // from 0.58 % to 1.11 % (Bonds.FreeCollision*, 2026-12-13) -- measured, not
-    // understood (docs/dem_pair_law.md)
-    std::fill(dvb_a_.begin(), dvb_a_.end(), 0.0);
-    std::fill(dvb_b_.begin(), dvb_b_.end(), 0.0);
+    // P dbeta of this step's beta-weighted sides: metric_ln_j writes them, split_pairs
+    // reads them and leaves zeros (so every other side reads 0; until 2026-12-13 a
+    // fill of both arrays here, a pass over the pairs of its own). A step that resets
+    // the weights of an element keeps what metric_ln_j wrote: zeroing it there took
+    // the plane-strain free collision from 0.58 % to 1.11 % (Bonds.FreeCollision*,
+    // 2026-12-13) -- measured, not understood (docs/dem_pair_law.md)
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
@@ -878,7 +878,8 @@ namespace dem
     {
       const std::uint8_t *stage;
       const std::int32_t *i, *j;
-      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm, *dpu, *dvb_a, *dvb_b;
+      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm, *dpu;
+      double *dvb_a, *dvb_b; // read, then zeroed (volume_closure_pass)
       double *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji; // updated on lattice pairs only
     };
 
@@ -892,7 +893,8 @@ namespace dem
       const double *__restrict midv = a.mid, *__restrict idv = a.inv_den, *__restrict drv = a.dr;
       const double *__restrict duv = a.du, *__restrict de0 = a.de0, *__restrict dg0 = a.dg0;
       const double *__restrict ba = a.beta_a, *__restrict bb = a.beta_b, *__restrict dsm = a.dsm;
-      const double *__restrict dpu = a.dpu, *__restrict dva = a.dvb_a, *__restrict dvb = a.dvb_b;
+      const double *__restrict dpu = a.dpu;
+      double *__restrict dva = a.dvb_a, *__restrict dvb = a.dvb_b;
       double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji, *__restrict tij = a.t_ij;
       double *__restrict tji = a.t_ji, *__restrict qij = a.q_ij, *__restrict qji = a.q_ji;
       // no store aliases a load (GCC ignores __restrict on these locals)
@@ -923,6 +925,7 @@ namespace dem
         tji[k] = tb + m * (two_g * dg_b);
         qij[k] = q0a + m * (qa * de_a);
         qji[k] = q0b + m * (qb * de_b);
+        dva[k] = 0.0, dvb[k] = 0.0;
       }
     }
   } // namespace
@@ -940,7 +943,9 @@ namespace dem
                              p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};
     split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
-    // the element sums in pair order
+    // the element sums in pair order (tried 2026-12-13: in chunks of 256 pairs right
+    // after split_pairs' chunk, to read the side values from L1; no faster, perf
+    // share of the two 13.6 % -> 15.7 %)
     for (std::size_t k = 0; k < np; ++k)
     {
       if (!in_lattice(p.stage[k]))
