@@ -572,6 +572,7 @@ namespace dem
       s.psi2 = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
       s.pair = static_cast<std::uint32_t>(pk);
       s.second = static_cast<std::size_t>(p.i[pk]) == k ? 0u : 1u;
+      s.inv_w = 1.0 / (s.second ? pw_b_ : pw_a_)[pk];
     }
     metric_n_[k] = static_cast<std::uint8_t>(count);
     metric_ok_[k] = 1;
@@ -614,7 +615,7 @@ namespace dem
     {
       const MetricSlot &s = slot[o];
       const double dl = r2s[o] * (g[0] * s.psi0 + g[1] * s.psi1 + g[2] * s.psi2);
-      const double beta = dl / (s.second ? pw_b_ : pw_a_)[s.pair];
+      const double beta = dl * s.inv_w;
       if (!(beta >= 0.0 && beta <= 4.0))
         return false;
       betas[o] = beta;

@@ -336,10 +336,11 @@ namespace dem
     Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
     /// One lattice pair of an element's metric fit (metric_ln_j): psi = M^-1 phi, the
     /// pair's row of the fit's pseudo-inverse (phi = (X^2, 2XY, Y^2) of its reference
-    /// vector), the pair and which end the element is
+    /// vector), 1 / w of the element's side (Eq. 1 weight), the pair and which end the
+    /// element is
     struct MetricSlot
     {
-      double psi0 = 0, psi1 = 0, psi2 = 0;
+      double psi0 = 0, psi1 = 0, psi2 = 0, inv_w = 0;
       std::uint32_t pair = 0, second = 0;
     };
     std::vector<MetricSlot> metric_slots_; // laid out as elem_pairs_ (the first metric_n_)
