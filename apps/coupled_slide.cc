@@ -740,6 +740,8 @@ int main(int argc, char **argv)
           .text("weight_function",
                 sp.coupling.shape == coupling::WeightShape::linear ? "linear" : "cosine")
           .num("fine_damping_per_s", sp.coupling.fine_damping)
+          .num("fine_damping_width_h", sp.coupling.fine_damping_width)
+          .num("constraint_wavelength_h", sp.coupling.constraint_wavelength)
           .text("multiplier_solve", sp.coupling.lumped ? "lumped" : "exact")
           .num("fe_cells", static_cast<double>(cs->fe_cells()))
           .num("lower_band_dem_end_m", cs->lower.y_dem)

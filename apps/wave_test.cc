@@ -36,7 +36,7 @@ namespace
     std::vector<coupling::WaveType> waves;
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
-    double fine_damping = 0.0;
+    double fine_damping = 0.0, fine_damping_width = 0.5, constraint_wavelength = 3.0;
     bool lumped = false;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
@@ -58,10 +58,17 @@ namespace
     prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
-    prm.declare_entry("Fine damping", "1e9", Patterns::Double(0, 1e12),
+    prm.declare_entry("Fine damping", "3e9", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
-                      "the band, 0..1e12 (0 = off; 1e9, 4 % of the DEM's step rate at d = 1 "
-                      "um, the slide scenes' default: all gated cases pass with it).");
+                      "the band, 0..1e12 (0 = off; 3e9, 13 % of the DEM's step rate at d = 1 "
+                      "um, the slide scenes' default: every gated case passes with it).");
+    prm.declare_entry("Fine damping width", "0.5", Patterns::Double(0, 4),
+                      "Width sigma / h (0..4) of the Gaussian mean of the band's DEM velocities "
+                      "the fine damping measures the fine part against; 0: against the FE "
+                      "velocity at the element.");
+    prm.declare_entry("Constraint wavelength", "3", Patterns::Double(0, 64),
+                      "Shortest Y wavelength in h (0..64) of the band's node profiles the "
+                      "velocity constraint holds (band-limited); 0: the nodal constraint.");
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
@@ -86,6 +93,8 @@ namespace
     for (const auto &a : dealii::Utilities::split_string_list(prm.get("Wavelengths over h")))
       l.lambdas.push_back(std::stod(a));
     l.fine_damping = prm.get_double("Fine damping");
+    l.fine_damping_width = prm.get_double("Fine damping width");
+    l.constraint_wavelength = prm.get_double("Constraint wavelength");
     l.lumped = prm.get("Multiplier solve") == "lumped";
     l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
     l.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
@@ -157,6 +166,8 @@ int main(int argc, char **argv)
             wc.plane_state = dem_prm.plane_state, wc.material = mat;
             wc.element_size = dem_prm.element_size;
             wc.fine_damping = list.fine_damping;
+            wc.fine_damping_width = list.fine_damping_width;
+            wc.constraint_wavelength = list.constraint_wavelength;
             wc.lumped = list.lumped;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
             const coupling::WaveResult r = coupling::run_wave_case(wc);
@@ -203,6 +214,8 @@ int main(int argc, char **argv)
            dem_prm.plane_state == dem::PlaneState::plane_strain ? "plane strain" : "plane stress")
         .num("element_size_m", dem_prm.element_size)
         .num("fine_damping_per_s", list.fine_damping)
+        .num("fine_damping_width_h", list.fine_damping_width)
+        .num("constraint_wavelength_h", list.constraint_wavelength)
         .text("multiplier_solve", list.lumped ? "lumped" : "exact")
         .num("cases", static_cast<double>(n))
         .num("cases_with_lambda_at_least_4h", static_cast<double>(gated))

@@ -145,6 +145,8 @@ namespace coupling
       b->fe->initialize();
       b->hs = std::make_unique<Handshake>(*b->fe, s, *b->w, static_cast<int>(b->pad_group));
       b->hs->fine_damping = cp.fine_damping;
+      b->hs->fine_damping_width = cp.fine_damping_width;
+      b->hs->constraint_wavelength = cp.constraint_wavelength;
       b->hs->lumped = cp.lumped;
     }
     // the FE entries the observers read: the base's x, the top's y, each at its

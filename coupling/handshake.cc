@@ -2,7 +2,13 @@
 
 #include "coupling/fe_points.h"
 
+#include <deal.II/dofs/dof_tools.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <map>
 #include <stdexcept>
 
@@ -269,7 +275,203 @@ namespace coupling
     if (solver_->info() != Eigen::Success)
       throw std::runtime_error("coupling::Handshake: the multiplier matrix is singular (an "
                                "overlap FE node without DEM elements near it?)");
+    // the nodes' positions for the band-limited constraint (collective: here, once)
+    {
+      std::map<dealii::types::global_dof_index, dealii::Point<2>> sp;
+      dealii::DoFTools::map_dofs_to_support_points(fe.mapping(), fe.dof_handler(), sp);
+      std::vector<double> px, py;
+      auto coord = [&](int d)
+      {
+        return [&, d](unsigned int i)
+        {
+          const auto it = sp.find(part.local_to_global(i));
+          return it == sp.end() ? 0.0 : it->second[d];
+        };
+      };
+      gather(nodes_, coord(0), px);
+      gather(nodes_, coord(1), py);
+      node_x_.resize(nodes_.size()), node_y_.resize(nodes_.size());
+      for (std::size_t i = 0; i < nodes_.size(); ++i)
+        node_x_[i] = px[2 * i], node_y_[i] = py[2 * i];
+    }
     gather_pad_forces(false); // of the forces s.setup() computed: the first step's first kick
+  }
+
+  // The band-limited constraint space (constraint_wavelength > 0): per column of
+  // the band's nodes (the same x, periodic images folded), the leading discrete
+  // prolate spheroidal sequences of its node rows with half-bandwidth W = h /
+  // lambda_min (eigenvalue >= 1/2 of the sinc matrix sin(2 pi W (a - b)) / (pi (a -
+  // b)): the node profiles most concentrated in Y wavelengths >= lambda_min, both
+  // phases alike). The modes' cosines cos(pi m j / (rows - 1)) were tried first
+  // (docs/coupling.md): a cosine basis carries a sine-phase profile poorly, and
+  // 4 h packets reflected up to 2.9e-2.
+  void Handshake::prepare_constraint() const
+  {
+    if (constraint_wavelength <= 0.0 || limited_for_ == constraint_wavelength)
+      return;
+    const int n = static_cast<int>(nodes_.size());
+    const double h = std::sqrt(3.0) * s_.prm.element_size, tol = 1e-6 * h;
+    auto wrap = [&](double x)
+    { return s_.box.periodic_x && s_.box.lx > 0 ? x - s_.box.lx * std::floor(x / s_.box.lx + tol / s_.box.lx) : x; };
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      order[static_cast<std::size_t>(i)] = i;
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b)
+              {
+                const double xa = wrap(node_x_[static_cast<std::size_t>(a)]), xb = wrap(node_x_[static_cast<std::size_t>(b)]);
+                if (std::abs(xa - xb) > tol)
+                  return xa < xb;
+                return node_y_[static_cast<std::size_t>(a)] < node_y_[static_cast<std::size_t>(b)];
+              });
+    std::vector<Eigen::Triplet<double>> tr;
+    int nc = 0;
+    std::map<int, Eigen::MatrixXd> modes_of; // rows -> kept modes (columns)
+    for (std::size_t c0 = 0; c0 < order.size();)
+    {
+      std::size_t c1 = c0 + 1;
+      while (c1 < order.size() && std::abs(wrap(node_x_[static_cast<std::size_t>(order[c1])]) -
+                                           wrap(node_x_[static_cast<std::size_t>(order[c0])])) <= tol)
+        ++c1;
+      const int rows = static_cast<int>(c1 - c0);
+      for (std::size_t q = c0 + 2; q < c1; ++q)
+      {
+        const double d0 = node_y_[static_cast<std::size_t>(order[c0 + 1])] - node_y_[static_cast<std::size_t>(order[c0])];
+        const double dq = node_y_[static_cast<std::size_t>(order[q])] - node_y_[static_cast<std::size_t>(order[q - 1])];
+        if (std::abs(dq - d0) > 1e-6 * d0)
+        {
+          std::ostringstream os;
+          os << "coupling::Handshake: the band-limited constraint (constraint wavelength "
+             << constraint_wavelength << " h) needs equally spaced FE node rows in the band; a column at x = "
+             << node_x_[static_cast<std::size_t>(order[c0])] << " m has spacings " << d0 << " and " << dq
+             << " m (set the constraint wavelength to 0 for the nodal constraint)";
+          throw std::invalid_argument(os.str());
+        }
+      }
+      auto it = modes_of.find(rows);
+      if (it == modes_of.end())
+      {
+        const double W = 1.0 / constraint_wavelength;
+        Eigen::MatrixXd S(rows, rows);
+        for (int a = 0; a < rows; ++a)
+          for (int b = 0; b < rows; ++b)
+            S(a, b) = a == b ? 2.0 * W : std::sin(2.0 * M_PI * W * (a - b)) / (M_PI * (a - b));
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+        std::vector<int> keep;
+        for (int m = rows - 1; m >= 0; --m)
+          if (es.eigenvalues()[m] >= 0.5 || rows <= 2)
+            keep.push_back(m);
+        Eigen::MatrixXd V(rows, static_cast<int>(keep.size()));
+        for (std::size_t m = 0; m < keep.size(); ++m)
+          V.col(static_cast<int>(m)) = es.eigenvectors().col(keep[m]);
+        it = modes_of.emplace(rows, V).first;
+      }
+      const Eigen::MatrixXd &V = it->second;
+      for (int m = 0; m < V.cols(); ++m, ++nc)
+        for (int j = 0; j < rows; ++j)
+          tr.emplace_back(nc, order[c0 + static_cast<std::size_t>(j)], V(j, m));
+      c0 = c1;
+    }
+    // the band's two end rows: their node profiles along x, band-limited alike
+    // (the DPSS of the row, periodic if the box is). The weight's kinks at the
+    // band's ends put the out-of-balance of a uniform strain on the end rows as a
+    // spike in y that no Y-band-limited profile carries (patch test: 4.5e-4 of
+    // sigma_y S0 without these, 4.7e-16 N with them); along x it is smooth.
+    {
+      double ylo = 1e300, yhi = -1e300;
+      for (int i = 0; i < n; ++i)
+        ylo = std::min(ylo, node_y_[static_cast<std::size_t>(i)]), yhi = std::max(yhi, node_y_[static_cast<std::size_t>(i)]);
+      for (double yend : {ylo, yhi})
+      {
+        std::vector<int> rown; // in x order (order is sorted by x)
+        for (int i : order)
+          if (std::abs(node_y_[static_cast<std::size_t>(i)] - yend) <= tol)
+            rown.push_back(i);
+        const int nx = static_cast<int>(rown.size());
+        if (nx == 0)
+          continue;
+        const double dx = nx > 1 ? wrap(node_x_[static_cast<std::size_t>(rown[1])]) -
+                                       wrap(node_x_[static_cast<std::size_t>(rown[0])])
+                                 : h;
+        const double W = dx / (std::max(constraint_end_wavelength, constraint_wavelength) * h);
+        Eigen::MatrixXd S(nx, nx);
+        for (int a = 0; a < nx; ++a)
+          for (int b = 0; b < nx; ++b)
+          {
+            int d = a - b;
+            if (s_.box.periodic_x)
+              d = d > nx / 2 ? d - nx : (d < -(nx / 2) ? d + nx : d);
+            S(a, b) = d == 0 ? 2.0 * W : std::sin(2.0 * M_PI * W * d) / (M_PI * d);
+          }
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+        for (int m = nx - 1; m >= 0; --m)
+        {
+          // at least the leading mode (the uniform profile of a short periodic row)
+          if (es.eigenvalues()[m] < 0.5 && m != nx - 1)
+            continue;
+          for (int j = 0; j < nx; ++j)
+            tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], es.eigenvectors()(j, m));
+          ++nc;
+        }
+      }
+    }
+    r_.resize(nc, n);
+    r_.setFromTriplets(tr.begin(), tr.end());
+    const Eigen::SparseMatrix<double> ar = r_ * a_ * Eigen::SparseMatrix<double>(r_.transpose());
+    solver_r_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(ar);
+    if (solver_r_->info() != Eigen::Success)
+      throw std::runtime_error("coupling::Handshake: the band-limited multiplier matrix is singular");
+    limited_for_ = constraint_wavelength;
+  }
+
+  void Handshake::solve_multipliers(const Eigen::VectorXd &minus_g, Eigen::VectorXd &lam) const
+  {
+    if (constraint_wavelength > 0.0)
+    {
+      prepare_constraint();
+      const Eigen::VectorXd rg = r_ * minus_g;
+      const Eigen::VectorXd lr = solver_r_->solve(rg);
+      lam = r_.transpose() * lr;
+    }
+    else
+      lam = solver_->solve(minus_g);
+  }
+
+  // The Gaussian filter of the fine damping (fine_damping_width > 0): for each band
+  // element its neighbours within 3 sigma among the band's elements (reference
+  // positions, the periodic image nearest) and the weights m_j exp(-r^2 / 2 sigma^2),
+  // normalised to sum 1 (a uniform velocity has no fine part).
+  void Handshake::prepare_filter()
+  {
+    if (filter_for_ == fine_damping_width)
+      return;
+    const double sigma = fine_damping_width * std::sqrt(3.0) * s_.prm.element_size, cut = 3.0 * sigma;
+    const std::size_t nb = band_.size();
+    filter_start_.assign(1, 0);
+    filter_j_.clear(), filter_w_.clear();
+    for (std::size_t i = 0; i < nb; ++i)
+    {
+      const std::size_t ki = band_[i].k, s0 = filter_j_.size();
+      double sum = 0;
+      for (std::size_t j = 0; j < nb; ++j)
+      {
+        const std::size_t kj = band_[j].k;
+        double rx = s_.e.x[kj] - s_.e.x[ki], ry = s_.e.y[kj] - s_.e.y[ki];
+        if (std::abs(ry) > cut)
+          continue;
+        s_.box.minimum_image(rx, ry);
+        const double r2 = rx * rx + ry * ry;
+        if (r2 > cut * cut)
+          continue;
+        const double wgt = s_.e.mass[kj] * std::exp(-0.5 * r2 / (sigma * sigma));
+        filter_j_.push_back(j), filter_w_.push_back(wgt), sum += wgt;
+      }
+      for (std::size_t q = s0; q < filter_j_.size(); ++q)
+        filter_w_[q] /= sum;
+      filter_start_.push_back(filter_j_.size());
+    }
+    fine_x_.assign(nb, 0.0), fine_y_.assign(nb, 0.0);
+    filter_for_ = fine_damping_width;
   }
 
   template <typename Value>
@@ -444,7 +646,7 @@ namespace coupling
       if (lumped)
         lam_ = g_.cwiseProduct(inv_lumped_);
       else
-        lam_ = solver_->solve(g_);
+        solve_multipliers(g_, lam_);
       // B^T l onto the FE nodes (this rank's), C^T l onto the DEM elements (all:
       // the DEM is replicated)
       transpose(lam_, bt_, [&](std::size_t k, double ct) { vd[k] -= s_.e.inv_mass[k] * ct; });
@@ -463,18 +665,38 @@ namespace coupling
     // on the constrained (half-step) velocities and, by the same change, on the
     // integer-step ones the next half kick starts from
     const double dt = s_.dt();
+    const bool filter = fine_damping_width > 0.0;
+    if (filter)
+    {
+      // the fine part: v minus its Gaussian mean (of the velocities before any change)
+      prepare_filter();
+      for (std::size_t i = 0; i < band_.size(); ++i)
+      {
+        double gx = 0, gy = 0;
+        for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+          gx += filter_w_[q] * vdx[filter_j_[q]], gy += filter_w_[q] * vdy[filter_j_[q]];
+        fine_x_[i] = vdx[i] - gx, fine_y_[i] = vdy[i] - gy;
+      }
+    }
     for (std::size_t i = 0; i < band_.size(); ++i)
     {
       const BandElement &b = band_[i];
       const std::size_t k = b.k;
-      double ux = 0, uy = 0;
-      for (int a = 0; a < 4; ++a)
+      double fx, fy;
+      if (filter)
+        fx = fine_x_[i], fy = fine_y_[i];
+      else
       {
-        const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
-        ux += b.phi[a] * vfe[nn], uy += b.phi[a] * vfe[nn + 1];
+        double ux = 0, uy = 0;
+        for (int a = 0; a < 4; ++a)
+        {
+          const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
+          ux += b.phi[a] * vfe[nn], uy += b.phi[a] * vfe[nn + 1];
+        }
+        fx = vdx[i] - ux, fy = vdy[i] - uy;
       }
       const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
-      const double dx = -f * (vdx[i] - ux), dy = -f * (vdy[i] - uy);
+      const double dx = -f * fx, dy = -f * fy;
       const double m = s_.e.mass[k];
       damping_work_ += 0.5 * m * (vdx[i] * vdx[i] + vdy[i] * vdy[i]) -
                        0.5 * m * ((vdx[i] + dx) * (vdx[i] + dx) + (vdy[i] + dy) * (vdy[i] + dy));
@@ -526,7 +748,8 @@ namespace coupling
         ad[i] = fd[band_[i].k] * s_.e.inv_mass[band_[i].k];
       Eigen::VectorXd g;
       constraint(afe, ad, c, g);
-      const Eigen::VectorXd lam = solver_->solve(-g);
+      Eigen::VectorXd lam;
+      solve_multipliers(-g, lam);
       std::vector<double> &od = c == 0 ? out_dem_x : out_dem_y;
       std::vector<double> bt;
       transpose(lam, bt, [&](std::size_t k, double ct) { od[k] -= ct; });
@@ -576,6 +799,11 @@ namespace coupling
     {
       Eigen::VectorXd g;
       constraint(vfe, c == 0 ? vdx : vdy, c, g);
+      if (constraint_wavelength > 0.0 && !lumped)
+      {
+        prepare_constraint();
+        g = r_ * g;
+      }
       gmax = std::max(gmax, g.cwiseAbs().maxCoeff());
     }
     return vmax > 0 ? gmax / (qmax * vmax) : gmax;

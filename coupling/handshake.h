@@ -89,10 +89,31 @@ namespace coupling
     /// Applies to correct_velocities; constraint_forces always solves exactly.
     bool lumped = false;
     /// Fine-fluctuation damping (DESIGN.md 6), rate in 1/s at the FE end of the
-    /// band, ramped by the FE weight: the DEM band velocities minus the FE
-    /// velocity at the element decay as exp(-rate w dt) before the constraint.
-    /// Motion the mesh carries (the FE interpolation) is untouched. 0: off.
+    /// band, ramped by the FE weight: the fine part of the DEM band velocities
+    /// decays as exp(-rate w dt) before the constraint. 0: off.
     double fine_damping = 0.0;
+    /// What the fine part is measured against, in FE cell heights h of the band:
+    /// > 0 (default 0.5): the DEM band velocities minus their own Gaussian mean
+    /// of this width sigma / h (mass-weighted, over the band's elements), a
+    /// filter that takes a 1.5 h burst (1 - exp(-(k sigma)^2 / 2) = 0.89 of its
+    /// amplitude) and leaves a long wave almost alone; 0: minus the FE velocity
+    /// at the element (until 2026-12-13), which leaves only what the mesh
+    /// carries, but with the band-limited constraint below that is no longer the
+    /// DEM's coarse motion (docs/coupling.md, "High-frequency burst").
+    double fine_damping_width = 0.5;
+    /// The constraint space (2026-12-13; DESIGN.md 6 put a multiplier on every
+    /// overlap FE node): > 0 (default 3): band-limited, the constraint g = 0 is
+    /// kept for the node profiles of each band column with Y wavelengths of at
+    /// least this many h (the leading discrete prolate spheroidal sequences of
+    /// the column, half-bandwidth 1 / value), lambda = R^T (R A R^T)^-1 R (-g), still an exact
+    /// projection; 0: every node (g = 0 exactly). The nodal constraint makes
+    /// the FE follow the mesh-scale alias of a burst the mesh cannot carry and
+    /// reflects it (S at 26 deg, 1.5 h: 0.42 of its energy); band-limited, that
+    /// part is left to the fine damping.
+    double constraint_wavelength = 3.0;
+    /// The band-limited constraint's end rows: their node profiles along x with X
+    /// wavelengths of at least this many h (the patch test needs the uniform one).
+    double constraint_end_wavelength = 8.0;
     /// Energy the fine-fluctuation damping has removed (J, thickness d).
     double damping_work() const { return damping_work_; }
     /// Work of the pads' reactions on the FE (J, thickness d). The DEM books
@@ -107,7 +128,8 @@ namespace coupling
     void constraint_forces(std::vector<double> &out_fe, std::vector<double> &out_dem_x,
                            std::vector<double> &out_dem_y) const;
     /// max |g| / (max |q v|) of the constrained velocities (those of
-    /// at_half_step): the relative residual. Collective.
+    /// at_half_step): the relative residual; with the band-limited constraint
+    /// of R g, the part the multipliers hold (unit rows). Collective.
     double residual() const;
 
     /// Constraint quadrature weight q_k of each DEM element (0 outside the band).
@@ -221,5 +243,20 @@ namespace coupling
     Eigen::SparseMatrix<double> a_;
     Eigen::VectorXd inv_lumped_; ///< 1 / row sums of a_ (the lumped variant)
     std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_;
+    /// the nodes' positions (FE support points, from their owners)
+    std::vector<double> node_x_, node_y_;
+    /// the band-limited constraint space, built for constraint_wavelength
+    /// (limited_for_; built when first needed, from local data only)
+    mutable double limited_for_ = -1.0;
+    mutable Eigen::SparseMatrix<double> r_;
+    mutable std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver_r_;
+    void prepare_constraint() const;
+    /// lam = the multipliers of constraint residual g (exact or band-limited)
+    void solve_multipliers(const Eigen::VectorXd &minus_g, Eigen::VectorXd &lam) const;
+    /// the Gaussian filter of the fine damping, built for fine_damping_width
+    double filter_for_ = -1.0;
+    std::vector<std::size_t> filter_start_, filter_j_;
+    std::vector<double> filter_w_, fine_x_, fine_y_;
+    void prepare_filter();
   };
 } // namespace coupling

@@ -103,6 +103,8 @@ namespace coupling
     c.build(ufield, vfield, 0.0, [&](const dealii::Point<2> &p) { return curl(ufield, p); },
             [&](const dealii::Point<2> &p) { return curl(vfield, p); });
     c.hs->fine_damping = wc.fine_damping;
+    c.hs->fine_damping_width = wc.fine_damping_width;
+    c.hs->constraint_wavelength = wc.constraint_wavelength;
     c.hs->lumped = wc.lumped;
     c.hs->correct_velocities();
     auto side_energy = [&]() { return c.side_energy(dem_to_fem); };

@@ -43,9 +43,19 @@ namespace app
                         "patch test exactly and reflects less (docs/coupling.md).");
       prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
                         "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
-                        "0 = off). It absorbs the fine part of the waves the band would send back "
-                        "(1e9: the wave gates hold at 30 deg, 4 h) and costs a long wave < 1e-3 of "
-                        "its energy; the coupling is stable without it (docs/coupling.md).");
+                        "0 = off). It absorbs the part of the waves the mesh cannot carry (3e9: a "
+                        "1.5 h burst returns < 2 %, the wave gates hold at 0 and 30 deg, a long wave "
+                        "loses < 1e-3 of its energy; docs/coupling.md).");
+      prm.declare_entry("Fine damping width", num(c.fine_damping_width), Patterns::Double(0, 4),
+                        "Width sigma / h (0..4) of the Gaussian mean of the band's DEM velocities "
+                        "that the fine damping measures the fine part against (0.5: a 1.5 h burst is "
+                        "89 % fine, a 9 h wave 2 %); 0: against the FE velocity at the element.");
+      prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
+                        "Shortest Y wavelength in FE cell heights h (0..64) of the band's node "
+                        "profiles the velocity constraint holds (band-limited: discrete prolate "
+                        "spheroidal sequences of each node column, with the end rows' profiles "
+                        "along x); 0: the nodal constraint, every node (it makes the FE follow a "
+                        "burst's mesh-scale alias and reflects it: docs/coupling.md).");
       prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
                         "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
                         "factorisation; lumped: the multiplier matrix replaced by its row sums (one "
@@ -167,6 +177,8 @@ namespace app
       c.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
                                                        : coupling::WeightShape::linear;
       c.fine_damping = prm.get_double("Fine damping");
+      c.fine_damping_width = prm.get_double("Fine damping width");
+      c.constraint_wavelength = prm.get_double("Constraint wavelength");
       c.lumped = prm.get("Multiplier solve") == "lumped";
       c.growth_ratio = prm.get_double("FE growth ratio");
       c.max_cell = prm.get_double("FE max cell size");
