@@ -186,6 +186,7 @@ namespace coupling
         b.phi[a] = l.phi[a];
       }
       band_.push_back(b);
+      band_x0_.push_back(s.e.x[k]), band_y0_.push_back(s.e.y[k]);
     }
     if (band_.empty())
       throw std::invalid_argument("coupling::Handshake: no DEM element in the overlap band");
@@ -439,7 +440,8 @@ namespace coupling
 
   // The Gaussian filter of the fine damping (fine_damping_width > 0): for each band
   // element its neighbours within 3 sigma among the band's elements (reference
-  // positions, the periodic image nearest) and the weights m_j exp(-r^2 / 2 sigma^2),
+  // positions, kept by the constructor: a restart builds the same filter; the
+  // periodic image nearest) and the weights m_j exp(-r^2 / 2 sigma^2),
   // normalised to sum 1 (a uniform velocity has no fine part).
   void Handshake::prepare_filter()
   {
@@ -451,12 +453,12 @@ namespace coupling
     filter_j_.clear(), filter_w_.clear();
     for (std::size_t i = 0; i < nb; ++i)
     {
-      const std::size_t ki = band_[i].k, s0 = filter_j_.size();
+      const std::size_t s0 = filter_j_.size();
       double sum = 0;
       for (std::size_t j = 0; j < nb; ++j)
       {
         const std::size_t kj = band_[j].k;
-        double rx = s_.e.x[kj] - s_.e.x[ki], ry = s_.e.y[kj] - s_.e.y[ki];
+        double rx = band_x0_[j] - band_x0_[i], ry = band_y0_[j] - band_y0_[i];
         if (std::abs(ry) > cut)
           continue;
         s_.box.minimum_image(rx, ry);

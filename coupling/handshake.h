@@ -196,6 +196,7 @@ namespace coupling
       double phi[4];    ///< N_n(X_k)
     };
     std::vector<BandElement> band_;
+    std::vector<double> band_x0_, band_y0_; ///< the band elements' reference positions
     /// pads: FE interpolation of displacement and rotation at their reference
     /// positions (nodes, N, dN/dx, dN/dy)
     struct Pad
