@@ -528,6 +528,8 @@ namespace dem
   void System::metric_inverse(std::size_t k)
   {
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    // the element's lattice pairs into its slots (room for all its pairs), phi first
+    MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
     std::size_t count = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
@@ -539,7 +541,11 @@ namespace dem
       for (int u = 0; u < 3; ++u)
         for (int v = 0; v < 3; ++v)
           M[u][v] += phi[u] * phi[v];
-      ++count;
+      MetricSlot &s = slot[count++];
+      s.psi0 = phi[0], s.psi1 = phi[1], s.psi2 = phi[2];
+      s.pair = static_cast<std::uint32_t>(pk);
+      s.second = static_cast<std::size_t>(p.i[pk]) == k ? 0u : 1u;
+      s.inv_w = 1.0 / (s.second ? pw_b_ : pw_a_)[pk];
     }
     metric_ok_[k] = 2;
     metric_n_[k] = 0;
@@ -558,21 +564,13 @@ namespace dem
     mi[3] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) / det;
     mi[4] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) / det;
     mi[5] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) / det;
-    MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
-    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    for (std::size_t o = 0; o < count; ++o)
     {
-      const std::size_t pk = elem_pairs_[q];
-      if (!in_lattice(p.stage[pk]))
-        continue;
-      const double X = p.xref[pk], Y = p.yref[pk];
-      const double b[3] = {X * X, 2 * X * Y, Y * Y};
-      MetricSlot &s = *slot++;
+      MetricSlot &s = slot[o];
+      const double b[3] = {s.psi0, s.psi1, s.psi2};
       s.psi0 = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
       s.psi1 = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
       s.psi2 = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
-      s.pair = static_cast<std::uint32_t>(pk);
-      s.second = static_cast<std::size_t>(p.i[pk]) == k ? 0u : 1u;
-      s.inv_w = 1.0 / (s.second ? pw_b_ : pw_a_)[pk];
     }
     metric_n_[k] = static_cast<std::uint8_t>(count);
     metric_ok_[k] = 1;
