@@ -323,10 +323,10 @@ namespace dem
     {
       const std::int32_t *i, *j;
       const double *x, *y, *dtheta;  // element positions and rotation increments
-      const double *nx_old, *ny_old; // normals of the last step
+      double *nx, *ny; // in: the normals of the last step, out: the current ones
       const double *q_ij, *q_ji, *s_ij, *s_ji, *t_ij, *t_ji;
-      double *r;       // in: last distance, out: current distance
-      double *nx, *ny; // current normals (not nx_old / ny_old)
+      double *r;                 // in: last distance, out: current distance
+      double *nx_old, *ny_old;   // out: the normals of the last step (for atan2)
       double *rx, *ry, *dr, *du, *mid, *inv_den, *de0, *dg0, *eps;
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
@@ -342,11 +342,11 @@ namespace dem
     {
       const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
       const double *__restrict x = a.x, *__restrict y = a.y, *__restrict dth = a.dtheta;
-      const double *__restrict nxo = a.nx_old, *__restrict nyo = a.ny_old;
       const double *__restrict qij = a.q_ij, *__restrict qji = a.q_ji;
       const double *__restrict sij = a.s_ij, *__restrict sji = a.s_ji;
       const double *__restrict tij = a.t_ij, *__restrict tji = a.t_ji;
       double *__restrict r = a.r, *__restrict nx = a.nx, *__restrict ny = a.ny;
+      double *__restrict nxo = a.nx_old, *__restrict nyo = a.ny_old;
       double *__restrict rxo = a.rx, *__restrict ryo = a.ry, *__restrict dro = a.dr;
       double *__restrict duo = a.du, *__restrict mido = a.mid, *__restrict ido = a.inv_den;
       double *__restrict de0 = a.de0, *__restrict dg0 = a.dg0, *__restrict epso = a.eps;
@@ -367,8 +367,9 @@ namespace dem
         const double rn = std::sqrt(rx * rx + ry * ry);
         const double inv = 1.0 / rn;
         const double nxn = rx * inv, nyn = ry * inv;
-        const double s = nxo[k] * nyn - nyo[k] * nxn;
-        const double c = nxo[k] * nxn + nyo[k] * nyn;
+        const double nx0 = nx[k], ny0 = ny[k];
+        const double s = nx0 * nyn - ny0 * nxn;
+        const double c = nx0 * nxn + ny0 * nyn;
         // the pair's rotation atan2(s, c) in one step: asin(s) by its series to s^9
         // without a division, atan2 outside its range (series_turn)
         outside += !series_turn(s, c);
@@ -384,6 +385,7 @@ namespace dem
         const double qa = qij[k] * mid, qb = qji[k] * mid, qsum = qa + qb;
         const double du = qsum * dphi - (qa * dth[ea] + qb * dth[eb]);
         rxo[k] = rx, ryo[k] = ry, dro[k] = dr, duo[k] = du;
+        nxo[k] = nx0, nyo[k] = ny0;
         nx[k] = nxn, ny[k] = nyn, r[k] = rn;
         // the split without the D terms (the D terms are added in split_pass)
         epso[k] = two_g * dr / qsum;
@@ -419,9 +421,10 @@ namespace dem
       r_edge_.assign(n, 0.0);
     const std::size_t np = p.size();
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
-    // chunks of pairs: what stays within the pass (the new normals until the atan2
-    // pairs have used the old ones, the pair vectors, eps, the trial side values)
-    // lives in L1 between the vector loop and the sums (18 kB on the stack)
+    // chunks of pairs: what stays within the pass (the old normals for the atan2
+    // pairs, the pair vectors, eps, the trial side values) lives in L1 between the
+    // vector loop and the sums (18 kB on the stack). The new normals go to the pairs
+    // directly (until 2026-12-13 into the chunk and copied after the atan2 pairs)
     constexpr std::size_t chunk = 256;
     double nxc[chunk], nyc[chunk], rxc[chunk], ryc[chunk], epsc[chunk];
     double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
@@ -466,9 +469,9 @@ namespace dem
         for (std::size_t o = 0; o < m; ++o)
         {
           const std::size_t k = k0 + o;
-          const double nxn = nxc[o], nyn = nyc[o];
-          const double s = p.nx[k] * nyn - p.ny[k] * nxn;
-          const double c = p.nx[k] * nxn + p.ny[k] * nyn;
+          const double nxn = p.nx[k], nyn = p.ny[k];
+          const double s = nxc[o] * nyn - nyc[o] * nxn;
+          const double c = nxc[o] * nxn + nyc[o] * nyn;
           if (series_turn(s, c))
             continue;
           const int a = p.i[k], b = p.j[k];
@@ -482,8 +485,6 @@ namespace dem
           if (trace_closure)
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
         }
-      std::copy_n(nxc, m, p.nx.begin() + k0);
-      std::copy_n(nyc, m, p.ny.begin() + k0);
       // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
       for (std::size_t o = 0; o < m; ++o)
       {
@@ -491,7 +492,7 @@ namespace dem
         if (!in_lattice(p.stage[k]))
           continue;
         const int a = p.i[k], b = p.j[k];
-        const double nxn = nxc[o], nyn = nyc[o];
+        const double nxn = p.nx[k], nyn = p.ny[k];
         const double wa = pw_a_[k], wb = pw_b_[k];
         if (trace_closure)
         {
