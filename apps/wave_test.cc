@@ -36,7 +36,7 @@ namespace
     std::vector<coupling::WaveType> waves;
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
-    double fine_damping = 0.0, fine_damping_width = 0.5, constraint_wavelength = 3.0;
+    double fine_damping = 0.0, fine_damping_width = 0.0, constraint_wavelength = 0.0;
     bool lumped = false;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
@@ -58,17 +58,17 @@ namespace
     prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
-    prm.declare_entry("Fine damping", "3e9", Patterns::Double(0, 1e12),
+    prm.declare_entry("Fine damping", "1e9", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
-                      "the band, 0..1e12 (0 = off; 3e9, 13 % of the DEM's step rate at d = 1 "
-                      "um, the slide scenes' default: every gated case passes with it).");
-    prm.declare_entry("Fine damping width", "0.5", Patterns::Double(0, 4),
-                      "Width sigma / h (0..4) of the Gaussian mean of the band's DEM velocities "
-                      "the fine damping measures the fine part against; 0: against the FE "
-                      "velocity at the element.");
-    prm.declare_entry("Constraint wavelength", "3", Patterns::Double(0, 64),
-                      "Shortest Y wavelength in h (0..64) of the band's node profiles the "
-                      "velocity constraint holds (band-limited); 0: the nodal constraint.");
+                      "the band, 0..1e12 (0 = off; 1e9, 4 % of the DEM's step rate at d = 1 "
+                      "um, the slide scenes' default: all gated cases pass with it).");
+    prm.declare_entry("Fine damping width", "0", Patterns::Double(0, 4),
+                      "0 (default): the fine damping against the FE velocity at the element; "
+                      "> 0 (0..4): against a Gaussian fit of this width sigma / h of the band's "
+                      "DEM velocities, in a dissipative form.");
+    prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
+                      "0 (default): the nodal velocity constraint; > 0 (0..64): band-limited to "
+                      "node profiles with Y wavelengths of at least this many h.");
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),

@@ -439,10 +439,13 @@ namespace coupling
   }
 
   // The Gaussian filter of the fine damping (fine_damping_width > 0): for each band
-  // element its neighbours within 3 sigma among the band's elements (reference
+  // element i its neighbours j within 3 sigma among the band's elements (reference
   // positions, kept by the constructor: a restart builds the same filter; the
-  // periodic image nearest) and the weights m_j exp(-r^2 / 2 sigma^2),
-  // normalised to sum 1 (a uniform velocity has no fine part).
+  // periodic image nearest) and the row G_ij of a moving least-squares fit of degree
+  // 1 with the weights m_j exp(-r^2 / 2 sigma^2): (G v)_i is the fit's value at X_i,
+  // exact for a uniform and for a linear velocity field, also where the band ends
+  // (a plain Gaussian mean there is one-sided and took a shear flow for fine motion;
+  // in the interior the two are the same). Degree 0 where the fit is degenerate.
   void Handshake::prepare_filter()
   {
     if (filter_for_ == fine_damping_width)
@@ -451,13 +454,14 @@ namespace coupling
     const std::size_t nb = band_.size();
     filter_start_.assign(1, 0);
     filter_j_.clear(), filter_w_.clear();
+    std::vector<double> rxs, rys;
     for (std::size_t i = 0; i < nb; ++i)
     {
       const std::size_t s0 = filter_j_.size();
-      double sum = 0;
+      rxs.clear(), rys.clear();
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       for (std::size_t j = 0; j < nb; ++j)
       {
-        const std::size_t kj = band_[j].k;
         double rx = band_x0_[j] - band_x0_[i], ry = band_y0_[j] - band_y0_[i];
         if (std::abs(ry) > cut)
           continue;
@@ -465,11 +469,21 @@ namespace coupling
         const double r2 = rx * rx + ry * ry;
         if (r2 > cut * cut)
           continue;
-        const double wgt = s_.e.mass[kj] * std::exp(-0.5 * r2 / (sigma * sigma));
-        filter_j_.push_back(j), filter_w_.push_back(wgt), sum += wgt;
+        const double wgt = s_.e.mass[band_[j].k] * std::exp(-0.5 * r2 / (sigma * sigma));
+        const Eigen::Vector3d b(1.0, rx / sigma, ry / sigma);
+        A += wgt * b * b.transpose();
+        filter_j_.push_back(j), filter_w_.push_back(wgt), rxs.push_back(rx / sigma), rys.push_back(ry / sigma);
       }
+      // the fit's value at X_i: e_1^T A^-1 sum w b v
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+      const bool linear = lu.rank() == 3 && std::abs(A.determinant()) > 1e-10 * std::pow(A(0, 0), 3);
+      const Eigen::Vector3d c1 = linear ? Eigen::Vector3d(lu.solve(Eigen::Vector3d(1, 0, 0)))
+                                        : Eigen::Vector3d(1.0 / A(0, 0), 0, 0);
       for (std::size_t q = s0; q < filter_j_.size(); ++q)
-        filter_w_[q] /= sum;
+      {
+        const std::size_t o = q - s0;
+        filter_w_[q] *= c1[0] + c1[1] * rxs[o] + c1[2] * rys[o];
+      }
       filter_start_.push_back(filter_j_.size());
     }
     fine_x_.assign(nb, 0.0), fine_y_.assign(nb, 0.0);
@@ -667,36 +681,58 @@ namespace coupling
     // on the constrained (half-step) velocities and, by the same change, on the
     // integer-step ones the next half kick starts from
     const double dt = s_.dt();
-    const bool filter = fine_damping_width > 0.0;
-    if (filter)
+    if (fine_damping_width > 0.0)
     {
-      // the fine part: v minus its Gaussian mean (of the velocities before any change)
+      // against the filter: the force -(I - G)^T M F (I - G) v (F the ramped rates,
+      // per step f = 1 - exp(-rate w dt)), which takes energy for every v (its power
+      // is -|(I - G) v|^2 in M F) and keeps the momentum (G 1 = 1: the columns of
+      // (I - G)^T M F sum to 0), so no FE share is needed. The first form tried, the
+      // velocities relaxed by -f (I - G) v like the FE-interpolation form, put energy
+      // in: the plane-strain quick scene booked -1.0e-7 J of damping with a plain
+      // Gaussian mean, -8.9e-8 J with this fit (a quarter of the work); this form
+      // +3.1e-9 J, and the scene's balance closed to 0.64 % (docs/coupling.md).
       prepare_filter();
-      for (std::size_t i = 0; i < band_.size(); ++i)
+      const std::size_t nb = band_.size();
+      for (int c = 0; c < 2; ++c)
       {
-        double gx = 0, gy = 0;
-        for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
-          gx += filter_w_[q] * vdx[filter_j_[q]], gy += filter_w_[q] * vdy[filter_j_[q]];
-        fine_x_[i] = vdx[i] - gx, fine_y_[i] = vdy[i] - gy;
+        std::vector<double> &v = c == 0 ? vdx : vdy;
+        std::vector<double> &z = c == 0 ? fine_x_ : fine_y_;
+        for (std::size_t i = 0; i < nb; ++i)
+        {
+          double g = 0;
+          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+            g += filter_w_[q] * v[filter_j_[q]];
+          const std::size_t k = band_[i].k;
+          const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
+          z[i] = f * s_.e.mass[k] * (v[i] - g);
+        }
+        // y = (I - G)^T z, dv = -y / m
+        gauss_y_.assign(z.begin(), z.end());
+        for (std::size_t i = 0; i < nb; ++i)
+          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+            gauss_y_[filter_j_[q]] -= filter_w_[q] * z[i];
+        std::vector<double> &ve = c == 0 ? s_.e.vx : s_.e.vy;
+        for (std::size_t i = 0; i < nb; ++i)
+        {
+          const std::size_t k = band_[i].k;
+          const double m = s_.e.mass[k], dv = -gauss_y_[i] / m;
+          damping_work_ -= 0.5 * m * (dv * (2.0 * v[i] + dv));
+          v[i] += dv, ve[k] += dv;
+        }
       }
+      return;
     }
     for (std::size_t i = 0; i < band_.size(); ++i)
     {
       const BandElement &b = band_[i];
       const std::size_t k = b.k;
-      double fx, fy;
-      if (filter)
-        fx = fine_x_[i], fy = fine_y_[i];
-      else
+      double ux = 0, uy = 0;
+      for (int a = 0; a < 4; ++a)
       {
-        double ux = 0, uy = 0;
-        for (int a = 0; a < 4; ++a)
-        {
-          const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
-          ux += b.phi[a] * vfe[nn], uy += b.phi[a] * vfe[nn + 1];
-        }
-        fx = vdx[i] - ux, fy = vdy[i] - uy;
+        const std::size_t nn = 2 * static_cast<std::size_t>(b.node[a]);
+        ux += b.phi[a] * vfe[nn], uy += b.phi[a] * vfe[nn + 1];
       }
+      const double fx = vdx[i] - ux, fy = vdy[i] - uy;
       const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
       const double dx = -f * fx, dy = -f * fy;
       const double m = s_.e.mass[k];

@@ -92,25 +92,27 @@ namespace coupling
     /// band, ramped by the FE weight: the fine part of the DEM band velocities
     /// decays as exp(-rate w dt) before the constraint. 0: off.
     double fine_damping = 0.0;
-    /// What the fine part is measured against, in FE cell heights h of the band:
-    /// > 0 (default 0.5): the DEM band velocities minus their own Gaussian mean
-    /// of this width sigma / h (mass-weighted, over the band's elements), a
-    /// filter that takes a 1.5 h burst (1 - exp(-(k sigma)^2 / 2) = 0.89 of its
-    /// amplitude) and leaves a long wave almost alone; 0: minus the FE velocity
-    /// at the element (until 2026-12-13), which leaves only what the mesh
-    /// carries, but with the band-limited constraint below that is no longer the
-    /// DEM's coarse motion (docs/coupling.md, "High-frequency burst").
-    double fine_damping_width = 0.5;
-    /// The constraint space (2026-12-13; DESIGN.md 6 put a multiplier on every
-    /// overlap FE node): > 0 (default 3): band-limited, the constraint g = 0 is
-    /// kept for the node profiles of each band column with Y wavelengths of at
-    /// least this many h (the leading discrete prolate spheroidal sequences of
-    /// the column, half-bandwidth 1 / value), lambda = R^T (R A R^T)^-1 R (-g), still an exact
-    /// projection; 0: every node (g = 0 exactly). The nodal constraint makes
-    /// the FE follow the mesh-scale alias of a burst the mesh cannot carry and
-    /// reflects it (S at 26 deg, 1.5 h: 0.42 of its energy); band-limited, that
-    /// part is left to the fine damping.
-    double constraint_wavelength = 3.0;
+    /// What the fine part is measured against (2026-12-13, an option): 0 (default):
+    /// the FE velocity at the element (the DEM relaxes towards it, the momentum it
+    /// loses goes to the cell's FE nodes); > 0: the width sigma / h of a Gaussian
+    /// moving least-squares fit (degree 1, mass-weighted, over the band's elements)
+    /// of the band velocities themselves, damped in the dissipative form
+    /// -(I - G)^T M F (I - G) v (a 1.5 h burst is 89 % fine, a 9 h wave 2 %). With
+    /// the band-limited constraint below the FE interpolation is no longer the DEM's
+    /// coarse motion, so the two options belong together (docs/coupling.md,
+    /// "High-frequency burst").
+    double fine_damping_width = 0.0;
+    /// The constraint space (2026-12-13, an option; DESIGN.md 6 puts a multiplier
+    /// on every overlap FE node): 0 (default): every node (g = 0 exactly); > 0:
+    /// band-limited, g = 0 kept for the node profiles of each band column with Y
+    /// wavelengths of at least this many h (the leading discrete prolate spheroidal
+    /// sequences of the column, half-bandwidth 1 / value) and for the end rows'
+    /// profiles along x (constraint_end_wavelength; the patch test needs them),
+    /// lambda = R^T (R A R^T)^-1 R (-g), still an exact projection. The nodal
+    /// constraint makes the FE follow the mesh-scale alias of a burst the mesh
+    /// cannot carry and reflects it (S at 26 deg, 1.5 h: 0.42 of its energy); the
+    /// band-limited one leaves that part to the fine damping.
+    double constraint_wavelength = 0.0;
     /// The band-limited constraint's end rows: their node profiles along x with X
     /// wavelengths of at least this many h (the patch test needs the uniform one).
     double constraint_end_wavelength = 8.0;
@@ -257,7 +259,7 @@ namespace coupling
     /// the Gaussian filter of the fine damping, built for fine_damping_width
     double filter_for_ = -1.0;
     std::vector<std::size_t> filter_start_, filter_j_;
-    std::vector<double> filter_w_, fine_x_, fine_y_;
+    std::vector<double> filter_w_, fine_x_, fine_y_, gauss_y_;
     void prepare_filter();
   };
 } // namespace coupling

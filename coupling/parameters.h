@@ -15,18 +15,17 @@ namespace coupling
     /// 3.5e-2 there (wave_test, docs/coupling.md)
     unsigned int overlap_cells = 4;
     WeightShape shape = WeightShape::linear;
-    /// Handshake::fine_damping, 1/s. 3e9 (2026-12-13, with the band-limited
-    /// constraint and the Gaussian filter below): a 1.5 h DEM burst returns <= 1.7 %
-    /// (P and S, 0 and 26 deg), every 4 h / 8 h wave gate holds (worst 9.2e-3, P at
-    /// 30 deg and 4 h) and a long wave (9 h) loses <= 5e-4 of its energy
-    /// (HandshakeWaves.*, docs/coupling.md). Until 2026-12-13 1e9 against the FE
-    /// interpolation with the nodal constraint (the burst returned up to 0.42).
-    double fine_damping = 3e9;
-    /// Handshake::fine_damping_width (sigma / h of the Gaussian filter; 0: the FE
-    /// interpolation)
-    double fine_damping_width = 0.5;
-    /// Handshake::constraint_wavelength (h; 0: the nodal constraint)
-    double constraint_wavelength = 3.0;
+    /// Handshake::fine_damping, 1/s: takes the fine part of the waves the band
+    /// would send back (P at 30 deg, 4 h: 1.3e-2 -> 8.5e-3) and costs a long
+    /// wave (9 h) 1.4e-4..6.8e-4 of its energy. Not needed for stability any more:
+    /// until the band's volumetric forces carried the element weights, a mode of
+    /// the band's FE-end row grew without it (docs/coupling.md).
+    double fine_damping = 1e9;
+    /// Handshake::fine_damping_width (sigma / h of the Gaussian filter; 0, the
+    /// default: against the FE interpolation)
+    double fine_damping_width = 0.0;
+    /// Handshake::constraint_wavelength (h; 0, the default: the nodal constraint)
+    double constraint_wavelength = 0.0;
     /// Handshake::lumped: the lumped multiplier solve instead of the exact one
     bool lumped = false;
     double growth_ratio = 1.2;  ///< FE cell height growth away from the band

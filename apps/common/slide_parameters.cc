@@ -43,19 +43,21 @@ namespace app
                         "patch test exactly and reflects less (docs/coupling.md).");
       prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
                         "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
-                        "0 = off). It absorbs the part of the waves the mesh cannot carry (3e9: a "
-                        "1.5 h burst returns < 2 %, the wave gates hold at 0 and 30 deg, a long wave "
-                        "loses < 1e-3 of its energy; docs/coupling.md).");
+                        "0 = off). It absorbs the fine part of the waves the band would send back "
+                        "(1e9: the wave gates hold at 30 deg, 4 h) and costs a long wave < 1e-3 of "
+                        "its energy; the coupling is stable without it (docs/coupling.md).");
       prm.declare_entry("Fine damping width", num(c.fine_damping_width), Patterns::Double(0, 4),
-                        "Width sigma / h (0..4) of the Gaussian mean of the band's DEM velocities "
-                        "that the fine damping measures the fine part against (0.5: a 1.5 h burst is "
-                        "89 % fine, a 9 h wave 2 %); 0: against the FE velocity at the element.");
+                        "0 (default): the fine damping relaxes the band's DEM velocities towards the "
+                        "FE velocity; > 0 (0..4): the width sigma / h of a Gaussian fit of the band "
+                        "velocities themselves that the fine part is measured against, damped in a "
+                        "dissipative form (with Constraint wavelength = 3 and Fine damping = 6e9 a 1.5 h "
+                        "burst returns < 1 %, but a long wave loses up to 4e-3: docs/coupling.md).");
       prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
-                        "Shortest Y wavelength in FE cell heights h (0..64) of the band's node "
-                        "profiles the velocity constraint holds (band-limited: discrete prolate "
-                        "spheroidal sequences of each node column, with the end rows' profiles "
-                        "along x); 0: the nodal constraint, every node (it makes the FE follow a "
-                        "burst's mesh-scale alias and reflects it: docs/coupling.md).");
+                        "0 (default): the velocity constraint on every band node; > 0 (0..64): "
+                        "band-limited, kept for the band's node profiles with Y wavelengths of at "
+                        "least this many FE cell heights h (discrete prolate spheroidal sequences of "
+                        "each node column, and the end rows' profiles along x); use with Fine "
+                        "damping width > 0 (docs/coupling.md).");
       prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
                         "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
                         "factorisation; lumped: the multiplier matrix replaced by its row sums (one "

@@ -31,7 +31,7 @@ namespace
     std::size_t multipliers = 0, band = 0;
   };
 
-  Residual patch_state(dem::PlaneState ps, double sign)
+  Residual patch_state(dem::PlaneState ps, double sign, double wavelength)
   {
     test::Column c;
     c.ps = ps;
@@ -47,6 +47,7 @@ namespace
         },
         {}, -0.5 * gam); // rotation 1/2 (du_y/dx - du_x/dy)
     std::vector<double> cfe, cdx, cdy;
+    c.hs->constraint_wavelength = wavelength;
     c.hs->constraint_forces(cfe, cdx, cdy);
     Residual r;
     r.multipliers = c.hs->n_multipliers(), r.band = c.hs->n_band_elements();
@@ -78,13 +79,13 @@ namespace
     return r;
   }
 
-  void patch(dem::PlaneState ps)
+  void patch(dem::PlaneState ps, double wavelength = 0.0)
   {
     // central difference of the +/- states: the linear part (the DEM is
     // geometrically nonlinear, the FE linear: at a strain of 2e-5 their forces
     // differ by ~1e-5 relative; the difference removes the even orders, leaving
     // O(eps^2) = 4e-10 relative and a rounding of ~1e-16 / 2e-5 = 5e-12)
-    const Residual p = patch_state(ps, 1.0), n = patch_state(ps, -1.0);
+    const Residual p = patch_state(ps, 1.0, wavelength), n = patch_state(ps, -1.0, wavelength);
     // the two states must select the same entries, in the same order
     ASSERT_EQ(p.fe_raw.size(), n.fe_raw.size());
     ASSERT_EQ(p.dem_raw.size(), n.dem_raw.size());
@@ -130,6 +131,15 @@ namespace
 
 TEST(Handshake, PatchTestPlaneStrain) { patch(dem::PlaneState::plane_strain); }
 TEST(Handshake, PatchTestPlaneStress) { patch(dem::PlaneState::plane_stress); }
+// The band-limited constraint (Handshake::constraint_wavelength, an option since
+// 2026-12-13) passes the patch test as exactly: its end rows' profiles along x
+// carry the out-of-balance the weight's kinks put there (without them 4.5e-4
+// sigma_y S0; measured with them 4.7e-16 N, as the nodal constraint).
+TEST(Handshake, PatchTestBandLimitedConstraint)
+{
+  patch(dem::PlaneState::plane_strain, 3.0);
+  patch(dem::PlaneState::plane_stress, 3.0);
+}
 
 // The constraint after each correction and a coupled, undamped vibration: a
 // smooth standing wave across FE, band and DEM (the same continuous field on
