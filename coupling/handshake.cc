@@ -327,7 +327,7 @@ namespace coupling
               });
     std::vector<Eigen::Triplet<double>> tr;
     int nc = 0;
-    std::map<int, Eigen::MatrixXd> modes_of; // rows -> kept modes (columns)
+    std::map<int, Eigen::MatrixXd> modes_of; // (rows, spacing) -> kept modes (columns)
     for (std::size_t c0 = 0; c0 < order.size();)
     {
       std::size_t c1 = c0 + 1;
@@ -349,10 +349,15 @@ namespace coupling
           throw std::invalid_argument(os.str());
         }
       }
-      auto it = modes_of.find(rows);
+      // (the columns' node spacing is h in every scene built here; W per sample anyway)
+      const double dy = rows > 1 ? node_y_[static_cast<std::size_t>(order[c0 + 1])] -
+                                       node_y_[static_cast<std::size_t>(order[c0])]
+                                 : h;
+      const int key = rows * 1000 + static_cast<int>(std::lround(1000.0 * dy / h) % 1000);
+      auto it = modes_of.find(key);
       if (it == modes_of.end())
       {
-        const double W = 1.0 / constraint_wavelength;
+        const double W = dy / (constraint_wavelength * h);
         Eigen::MatrixXd S(rows, rows);
         for (int a = 0; a < rows; ++a)
           for (int b = 0; b < rows; ++b)
@@ -365,7 +370,7 @@ namespace coupling
         Eigen::MatrixXd V(rows, static_cast<int>(keep.size()));
         for (std::size_t m = 0; m < keep.size(); ++m)
           V.col(static_cast<int>(m)) = es.eigenvectors().col(keep[m]);
-        it = modes_of.emplace(rows, V).first;
+        it = modes_of.emplace(key, V).first;
       }
       const Eigen::MatrixXd &V = it->second;
       for (int m = 0; m < V.cols(); ++m, ++nc)
