@@ -58,6 +58,32 @@ namespace coupling
       return out;
     }
 
+    /// The leading discrete prolate spheroidal sequences of n samples with
+    /// half-bandwidth W (cycles per sample): the eigenvectors of the sinc matrix
+    /// sin(2 pi W d) / (pi d) with eigenvalue >= 1/2, largest first, and at least the
+    /// leading one. periodic: d is the circular distance (a periodic row).
+    Eigen::MatrixXd dpss(int n, double W, bool periodic)
+    {
+      Eigen::MatrixXd S(n, n);
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+        {
+          int d = a - b;
+          if (periodic)
+            d = d > n / 2 ? d - n : (d < -(n / 2) ? d + n : d);
+          S(a, b) = d == 0 ? 2.0 * W : std::sin(2.0 * M_PI * W * d) / (M_PI * d);
+        }
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+      std::vector<int> keep;
+      for (int m = n - 1; m >= 0; --m)
+        if (es.eigenvalues()[m] >= 0.5 || m == n - 1)
+          keep.push_back(m);
+      Eigen::MatrixXd V(n, static_cast<int>(keep.size()));
+      for (std::size_t m = 0; m < keep.size(); ++m)
+        V.col(static_cast<int>(m)) = es.eigenvectors().col(keep[m]);
+      return V;
+    }
+
   } // namespace
 
   std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
@@ -357,19 +383,9 @@ namespace coupling
       auto it = modes_of.find(key);
       if (it == modes_of.end())
       {
-        const double W = dy / (constraint_wavelength * h);
-        Eigen::MatrixXd S(rows, rows);
-        for (int a = 0; a < rows; ++a)
-          for (int b = 0; b < rows; ++b)
-            S(a, b) = a == b ? 2.0 * W : std::sin(2.0 * M_PI * W * (a - b)) / (M_PI * (a - b));
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
-        std::vector<int> keep;
-        for (int m = rows - 1; m >= 0; --m)
-          if (es.eigenvalues()[m] >= 0.5 || rows <= 2)
-            keep.push_back(m);
-        Eigen::MatrixXd V(rows, static_cast<int>(keep.size()));
-        for (std::size_t m = 0; m < keep.size(); ++m)
-          V.col(static_cast<int>(m)) = es.eigenvectors().col(keep[m]);
+        // a column of one or two nodes keeps all its profiles
+        const Eigen::MatrixXd V = rows <= 2 ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(rows, rows))
+                                            : dpss(rows, dy / (constraint_wavelength * h), false);
         it = modes_of.emplace(key, V).first;
       }
       const Eigen::MatrixXd &V = it->second;
@@ -399,26 +415,12 @@ namespace coupling
         const double dx = nx > 1 ? wrap(node_x_[static_cast<std::size_t>(rown[1])]) -
                                        wrap(node_x_[static_cast<std::size_t>(rown[0])])
                                  : h;
-        const double W = dx / (std::max(constraint_end_wavelength, constraint_wavelength) * h);
-        Eigen::MatrixXd S(nx, nx);
-        for (int a = 0; a < nx; ++a)
-          for (int b = 0; b < nx; ++b)
-          {
-            int d = a - b;
-            if (s_.box.periodic_x)
-              d = d > nx / 2 ? d - nx : (d < -(nx / 2) ? d + nx : d);
-            S(a, b) = d == 0 ? 2.0 * W : std::sin(2.0 * M_PI * W * d) / (M_PI * d);
-          }
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
-        for (int m = nx - 1; m >= 0; --m)
-        {
-          // at least the leading mode (the uniform profile of a short periodic row)
-          if (es.eigenvalues()[m] < 0.5 && m != nx - 1)
-            continue;
+        // at least the leading profile (the uniform one of a short periodic row)
+        const Eigen::MatrixXd V =
+            dpss(nx, dx / (std::max(constraint_end_wavelength, constraint_wavelength) * h), s_.box.periodic_x);
+        for (int m = 0; m < V.cols(); ++m, ++nc)
           for (int j = 0; j < nx; ++j)
-            tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], es.eigenvectors()(j, m));
-          ++nc;
-        }
+            tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], V(j, m));
       }
     }
     r_.resize(nc, n);
@@ -682,7 +684,6 @@ namespace coupling
   void Handshake::damp_fluctuations(std::vector<double> &vfe, std::vector<double> &vdx,
                                     std::vector<double> &vdy)
   {
-    fe_dv_.assign(vfe.size(), 0.0);
     // on the constrained (half-step) velocities and, by the same change, on the
     // integer-step ones the next half kick starts from
     const double dt = s_.dt();
@@ -712,21 +713,22 @@ namespace coupling
           z[i] = f * s_.e.mass[k] * (v[i] - g);
         }
         // y = (I - G)^T z, dv = -y / m
-        gauss_y_.assign(z.begin(), z.end());
+        filter_y_.assign(z.begin(), z.end());
         for (std::size_t i = 0; i < nb; ++i)
           for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
-            gauss_y_[filter_j_[q]] -= filter_w_[q] * z[i];
+            filter_y_[filter_j_[q]] -= filter_w_[q] * z[i];
         std::vector<double> &ve = c == 0 ? s_.e.vx : s_.e.vy;
         for (std::size_t i = 0; i < nb; ++i)
         {
           const std::size_t k = band_[i].k;
-          const double m = s_.e.mass[k], dv = -gauss_y_[i] / m;
+          const double m = s_.e.mass[k], dv = -filter_y_[i] / m;
           damping_work_ -= 0.5 * m * (dv * (2.0 * v[i] + dv));
           v[i] += dv, ve[k] += dv;
         }
       }
       return;
     }
+    fe_dv_.assign(vfe.size(), 0.0);
     for (std::size_t i = 0; i < band_.size(); ++i)
     {
       const BandElement &b = band_[i];

@@ -259,7 +259,8 @@ namespace coupling
     /// the Gaussian filter of the fine damping, built for fine_damping_width
     double filter_for_ = -1.0;
     std::vector<std::size_t> filter_start_, filter_j_;
-    std::vector<double> filter_w_, fine_x_, fine_y_, gauss_y_;
+    std::vector<double> filter_w_;
+    std::vector<double> fine_x_, fine_y_, filter_y_; ///< scratch: f m (I - G) v per component, (I - G)^T of it
     void prepare_filter();
   };
 } // namespace coupling

@@ -290,25 +290,21 @@ namespace dem
   // a pair that is not plainly linked.
   void System::interaction_pair(std::size_t k)
   {
+    // never a linked pair (correction_force_pass takes those): no volumetric parts
+    // P, U on the sides
     std::uint8_t stage = p.stage[k];
-    const bool lattice = in_lattice(stage); // false: linked pairs take the fast path
     if (!active_[k])
       return;
     const InteractionParameters &ip = prm.interaction;
     const int a = p.i[k], b = p.j[k];
     const double nx = p.nx[k], ny = p.ny[k];
     double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
-    const double pa1 = lattice ? e.p_side[a] : 0.0, pb1 = lattice ? e.p_side[b] : 0.0;
-    const double ua1 = lattice ? e.p_uni[a] : 0.0, ub1 = lattice ? e.p_uni[b] : 0.0;
     const bool mapped =
         map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
     double dwa = 0.0, dwb = 0.0;
     if (mapped)
     {
-      const double pa0 = lattice ? p_trial_[a] : 0.0, pb0 = lattice ? p_trial_[b] : 0.0;
-      const double ua0 = lattice ? u_trial_[a] : 0.0, ub0 = lattice ? u_trial_[b] : 0.0;
-      const double pam = lattice ? p_map_[a] : 0.0, pbm = lattice ? p_map_[b] : 0.0;
-      const double e0 = pair_energy(k, sa, sb, ta, tb, pa0, pb0, ua0, ub0, tf);
+      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
       const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
       // contact and partial sides take the element's deviatoric scaling b but not
       // its shift a = sigma_m (1 - M): they carry no volumetric part P (no D terms),
@@ -329,21 +325,20 @@ namespace dem
       const bool partial = stage != stage_of(PairStage::unlinked);
       const double kk = partial ? p.k_link[k] : 1.0;
       const double kn = partial && sa + sb > 0.0 ? kk : 1.0;
-      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf) -
-                        pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pa0 - pam,
-                                    pb0 - pbm, 0.0, 0.0, 0.0) + // the map's (as linked pairs)
+      energy.plastic += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf) -
+                        pair_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, 0.0,
+                                    0.0, 0.0, 0.0, 0.0) + // the map's (as linked pairs)
                         aa * ab / (aa + ab) * (kn * ds * ds + kk * dt * dt) / (4.0 * mc_.G);
       p.w_ij[k] += dwa;
       p.w_ji[k] += dwb;
     }
     auto set_k = [&](double kk, double &sink)
     {
-      const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
+      const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
       p.k_link[k] = kk;
-      sink += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
+      sink += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
     };
     const double mu = ip.friction;
-    if (!lattice)
     {
       // the map may have moved the contact sides: Coulomb and compression again
       const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
@@ -381,10 +376,10 @@ namespace dem
         // sigma_y / k (up to 4e10 Pa in the quick scene), and an increment of k
         // multiplied the joint's traction and stored energy (one weld completing from
         // k = 0.024 booked 3.9e-8 J, 10 % of the run's work, docs/sliding.md).
-        const double e0 = pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
+        const double e0 = pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
         weld_increment(k0, k1, tf, ta, tb);
         p.k_link[k] = k1;
-        energy.welding += e0 - pair_energy(k, sa, sb, ta, tb, pa1, pb1, ua1, ub1, tf);
+        energy.welding += e0 - pair_energy(k, sa, sb, ta, tb, 0.0, 0.0, 0.0, 0.0, tf);
         bonds.welded_area += (k1 - k0) * p.area0[k];
         if (k1 >= 1.0)
           link_events_.push_back(k);

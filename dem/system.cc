@@ -753,8 +753,7 @@ namespace dem
           dsm = no_d ? 0.0 : split_kj() * dvol / D;
           if (plane_strain)
           {
-            double cd;
-            const double dtr = trial_trace_change(k, cd);
+            const double dtr = trial_trace_change(k);
             dpu = no_d ? 0.0 : -0.5 * (dtr - r_edge_[k]);
           }
           else
@@ -772,7 +771,7 @@ namespace dem
           // keeps |sigma_m| < 1 % sigma_y (the kinematic form below: 40 %).
           dszz = mc_.dszz_coef * dvol;
           double cd;
-          const double dtr = trial_trace_change(k, cd);
+          const double dtr = trial_trace_change(k, &cd);
           dsm = no_d ? 0.0 : ((mc_.target_3sm * dvol - dszz - dtr) / (cd * D));
         }
         else
@@ -840,18 +839,19 @@ namespace dem
 
   // The trace closures' measure (plane strain): the trace of the trial sigma_hat =
   // G^-1 S0 of element k (new normals, no D terms; G the reference fabric) minus the
-  // trace the lattice pairs left last step, and cd = tr(G^-1 F), the trace a unit D
+  // trace the lattice pairs left last step, and (if asked) cd = tr(G^-1 F), the trace a unit D
   // term adds on uniform weights. Contacts are excluded (tr0 has none: the closure
   // would otherwise cancel the contact pressure through the D terms every step -- an
   // energy pump that threw debris out of a plane-strain sliding scene).
-  double System::trial_trace_change(std::size_t k, double &cd) const
+  double System::trial_trace_change(std::size_t k, double *cd) const
   {
     double ga, gb, gc;
     reference_fabric(k, ga, gb, gc);
     const double det = ga * gc - gb * gb;
     const double tr0 =
         (gc * acc_[k].sxx - gb * acc_[k].syx - gb * acc_[k].sxy + ga * acc_[k].syy) / det;
-    cd = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
+    if (cd)
+      *cd = (gc * acc_[k].fxx - 2.0 * gb * acc_[k].fxy + ga * acc_[k].fyy) / det;
     return tr0 - lat_trace_[k];
   }
 

@@ -209,7 +209,7 @@ namespace dem
     void volume_closure_pass();
     bool metric_ln_j(std::size_t k, double &lnj);
     void metric_inverse(std::size_t k);
-    double trial_trace_change(std::size_t k, double &cd) const;
+    double trial_trace_change(std::size_t k, double *cd = nullptr) const;
     void reset_side_weights(std::size_t k, bool book);
     void split_pass();
     void lattice_traces();
