@@ -36,7 +36,7 @@ namespace
     std::vector<coupling::WaveType> waves;
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
-    double fine_damping = 0.0, fine_damping_width = 0.0, constraint_wavelength = 0.0;
+    double fine_damping = 0.0, fine_damping_width = 0.0, fine_damping_layer = 0.0, constraint_wavelength = 0.0;
     bool lumped = false;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
@@ -66,6 +66,10 @@ namespace
                       "0 (default): the fine damping against the FE velocity at the element; "
                       "> 0 (0..4): against a Gaussian fit of this width sigma / h of the band's "
                       "DEM velocities, in a dissipative form.");
+    prm.declare_entry("Fine damping layer", "0", Patterns::Double(0, 8),
+                      "With Fine damping width > 0: an absorbing layer of this many h (0..8; 0 = "
+                      "none) of DEM beyond the band's DEM end, filtered-damped alike, the rate "
+                      "ramped from 0 at its outer edge to Fine damping at the band's FE end.");
     prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
                       "0 (default): the nodal velocity constraint; > 0 (0..64): band-limited to "
                       "node profiles with Y wavelengths of at least this many h.");
@@ -94,6 +98,7 @@ namespace
       l.lambdas.push_back(std::stod(a));
     l.fine_damping = prm.get_double("Fine damping");
     l.fine_damping_width = prm.get_double("Fine damping width");
+    l.fine_damping_layer = prm.get_double("Fine damping layer");
     l.constraint_wavelength = prm.get_double("Constraint wavelength");
     l.lumped = prm.get("Multiplier solve") == "lumped";
     l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
@@ -167,6 +172,7 @@ int main(int argc, char **argv)
             wc.element_size = dem_prm.element_size;
             wc.fine_damping = list.fine_damping;
             wc.fine_damping_width = list.fine_damping_width;
+            wc.fine_damping_layer = list.fine_damping_layer;
             wc.constraint_wavelength = list.constraint_wavelength;
             wc.lumped = list.lumped;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
@@ -215,6 +221,7 @@ int main(int argc, char **argv)
         .num("element_size_m", dem_prm.element_size)
         .num("fine_damping_per_s", list.fine_damping)
         .num("fine_damping_width_h", list.fine_damping_width)
+        .num("fine_damping_layer_h", list.fine_damping_layer)
         .num("constraint_wavelength_h", list.constraint_wavelength)
         .text("multiplier_solve", list.lumped ? "lumped" : "exact")
         .num("cases", static_cast<double>(n))

@@ -146,6 +146,7 @@ namespace coupling
       b->hs = std::make_unique<Handshake>(*b->fe, s, *b->w, static_cast<int>(b->pad_group));
       b->hs->fine_damping = cp.fine_damping;
       b->hs->fine_damping_width = cp.fine_damping_width;
+      b->hs->fine_damping_layer = cp.fine_damping_layer;
       b->hs->constraint_wavelength = cp.constraint_wavelength;
       b->hs->lumped = cp.lumped;
     }
@@ -274,11 +275,16 @@ namespace coupling
     const double inf = std::numeric_limits<double>::infinity();
     const dem::DamageReach &r = lower_body ? run_->reach_lower : run_->reach_upper;
     const double yb = lower_body ? lower.y_dem : upper.y_dem;
+    // from the outer edge of the absorbing layer, if there is one (its DEM is
+    // damped: Handshake::fine_damping_layer)
+    const double layer = cp_.fine_damping_width > 0.0
+                             ? cp_.fine_damping_layer * std::sqrt(3.0) * run_->sys.prm.element_size
+                             : 0.0;
     auto m = [&](double y)
     {
       if (std::abs(y) > 1e299)
         return inf;
-      return lower_body ? y - yb : yb - y;
+      return (lower_body ? y - yb : yb - y) - layer;
     };
     return Margins{m(r.plastic), m(r.welding), m(r.fracture)};
   }
@@ -306,7 +312,8 @@ namespace coupling
       {
         if (v < cp_.safe_distance * d)
         {
-          os << sep << what << " within " << v / d << " d of the " << body << " overlap band";
+          os << sep << what << " within " << v / d << " d of the " << body << " overlap band"
+             << (cp_.fine_damping_width > 0.0 && cp_.fine_damping_layer > 0.0 ? "'s absorbing layer" : "");
           sep = "; ";
         }
       };

@@ -61,16 +61,14 @@ namespace coupling
     /// The leading discrete prolate spheroidal sequences of n samples with
     /// half-bandwidth W (cycles per sample): the eigenvectors of the sinc matrix
     /// sin(2 pi W d) / (pi d) with eigenvalue >= 1/2, largest first, and at least the
-    /// leading one. periodic: d is the circular distance (a periodic row).
-    Eigen::MatrixXd dpss(int n, double W, bool periodic)
+    /// leading one.
+    Eigen::MatrixXd dpss(int n, double W)
     {
       Eigen::MatrixXd S(n, n);
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b)
         {
-          int d = a - b;
-          if (periodic)
-            d = d > n / 2 ? d - n : (d < -(n / 2) ? d + n : d);
+          const int d = a - b;
           S(a, b) = d == 0 ? 2.0 * W : std::sin(2.0 * M_PI * W * d) / (M_PI * d);
         }
       const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
@@ -81,6 +79,31 @@ namespace coupling
       Eigen::MatrixXd V(n, static_cast<int>(keep.size()));
       for (std::size_t m = 0; m < keep.size(); ++m)
         V.col(static_cast<int>(m)) = es.eigenvectors().col(keep[m]);
+      return V;
+    }
+
+    /// The same for a periodic row of n samples: its Fourier modes (the exact
+    /// band-limited profiles there) of frequency m / n <= W cycles per sample, the
+    /// uniform one always, cos and sin alike, orthonormal. (The circular-distance
+    /// sinc matrix tried first has these as eigenvectors, but put a mode right at the
+    /// cut below 1/2: a 4 h P packet at 30 deg, X wavelength 8.05 h on a 7-node row,
+    /// lost its end-row constraint at an 8 h cut and returned 1.5e-2.)
+    Eigen::MatrixXd fourier_modes(int n, double W)
+    {
+      std::vector<Eigen::VectorXd> cols;
+      cols.push_back(Eigen::VectorXd::Constant(n, 1.0 / std::sqrt(double(n))));
+      for (int m = 1; 2 * m <= n && m <= W * n * (1 + 1e-12); ++m)
+      {
+        Eigen::VectorXd c(n), sn(n);
+        for (int j = 0; j < n; ++j)
+          c[j] = std::cos(2 * M_PI * m * j / n), sn[j] = std::sin(2 * M_PI * m * j / n);
+        cols.push_back(c.normalized());
+        if (2 * m < n)
+          cols.push_back(sn.normalized());
+      }
+      Eigen::MatrixXd V(n, static_cast<int>(cols.size()));
+      for (std::size_t m = 0; m < cols.size(); ++m)
+        V.col(static_cast<int>(m)) = cols[m];
       return V;
     }
 
@@ -216,6 +239,23 @@ namespace coupling
     }
     if (band_.empty())
       throw std::invalid_argument("coupling::Handshake: no DEM element in the overlap band");
+    {
+      // the DEM elements beyond the band's DEM end, up to the largest absorbing
+      // layer (fine_damping_layer), with their reference positions and distances
+      const double h = std::sqrt(3.0) * s.prm.element_size;
+      const double sgn = w.dem_end() > w.fe_end() ? 1.0 : -1.0;
+      std::vector<char> banded(s.e.size(), 0);
+      for (std::size_t k : in_band)
+        banded[k] = 1;
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+      {
+        const double dist = sgn * (s.e.y[k] - w.dem_end());
+        if (banded[k] || s.e.weight[k] == 0.0 || !(dist > 0.0) || dist > max_fine_damping_layer * h)
+          continue;
+        near_k_.push_back(k), near_x0_.push_back(s.e.x[k]), near_y0_.push_back(s.e.y[k]);
+        near_dist_.push_back(dist);
+      }
+    }
     complete_nodes(nodes_);
     for (const Node &nd : nodes_)
     {
@@ -385,7 +425,7 @@ namespace coupling
       {
         // a column of one or two nodes keeps all its profiles
         const Eigen::MatrixXd V = rows <= 2 ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(rows, rows))
-                                            : dpss(rows, dy / (constraint_wavelength * h), false);
+                                            : dpss(rows, dy / (constraint_wavelength * h));
         it = modes_of.emplace(key, V).first;
       }
       const Eigen::MatrixXd &V = it->second;
@@ -416,8 +456,8 @@ namespace coupling
                                        wrap(node_x_[static_cast<std::size_t>(rown[0])])
                                  : h;
         // at least the leading profile (the uniform one of a short periodic row)
-        const Eigen::MatrixXd V =
-            dpss(nx, dx / (std::max(constraint_end_wavelength, constraint_wavelength) * h), s_.box.periodic_x);
+        const double w_end = dx / (std::max(constraint_end_wavelength, constraint_wavelength) * h);
+        const Eigen::MatrixXd V = s_.box.periodic_x ? fourier_modes(nx, w_end) : dpss(nx, w_end);
         for (int m = 0; m < V.cols(); ++m, ++nc)
           for (int j = 0; j < nx; ++j)
             tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], V(j, m));
@@ -445,56 +485,139 @@ namespace coupling
       lam = solver_->solve(minus_g);
   }
 
-  // The Gaussian filter of the fine damping (fine_damping_width > 0): for each band
-  // element i its neighbours j within 3 sigma among the band's elements (reference
-  // positions, kept by the constructor: a restart builds the same filter; the
-  // periodic image nearest) and the row G_ij of a moving least-squares fit of degree
-  // 1 with the weights m_j exp(-r^2 / 2 sigma^2): (G v)_i is the fit's value at X_i,
-  // exact for a uniform and for a linear velocity field, also where the band ends
-  // (a plain Gaussian mean there is one-sided and took a shear flow for fine motion;
-  // in the interior the two are the same). Degree 0 where the fit is degenerate.
+  // The Gaussian filter of the fine damping (fine_damping_width > 0): for each
+  // filtered element i (the band's and the absorbing layer's) its neighbours j
+  // within 3 sigma among them (reference positions, kept by the constructor: a
+  // restart builds the same filter; the periodic image nearest) and the row G_ij of
+  // a moving least-squares fit of degree 2 with the weights m_j exp(-r^2 / 2 sigma^2):
+  // (G v)_i is the fit's value at X_i, exact for velocity fields up to quadratic,
+  // also where the filtered strip ends (one-sided there; a plain Gaussian mean took
+  // a shear flow for fine motion). Lower degrees where the moment matrix is
+  // ill-conditioned. Why degree 2 (2026-12-13, docs/coupling.md): in the interior
+  // the fit's response to a wave of wavenumber k is exp(-u)(1 + u), u = (k sigma)^2
+  // / 2, so the fine part of a long wave is ~u^2 / 2 (degree 1: ~u, as a plain
+  // mean); a 9 h pulse lost 1.9e-3..4.1e-3 to the degree-1 filter at 6e9 1/s and
+  // 1.9e-5..1.7e-4 to this one, the 1.5 h burst still 64 % fine at sigma = 0.5 h.
   void Handshake::prepare_filter()
   {
-    if (filter_for_ == fine_damping_width)
+    if (filter_for_ == fine_damping_width && filter_layer_for_ == fine_damping_layer)
       return;
+    if (!(fine_damping_layer >= 0.0 && fine_damping_layer <= max_fine_damping_layer))
+      throw std::invalid_argument("coupling::Handshake: fine_damping_layer must be in [0, " +
+                                  std::to_string(max_fine_damping_layer) + "] h");
     const double sigma = fine_damping_width * std::sqrt(3.0) * s_.prm.element_size, cut = 3.0 * sigma;
-    const std::size_t nb = band_.size();
+    // the filtered elements: the band's, then the absorbing layer's (their
+    // reference positions, DEM indices and the rate's ramp from 0 at the layer's
+    // outer edge, linear in y up to 1 at the band's FE end; the band's part is the
+    // FE weight's profile when there is no layer)
+    const double h = std::sqrt(3.0) * s_.prm.element_size, la = fine_damping_layer * h;
+    const double lb = w_.height();
+    filt_k_.clear(), filt_x0_.clear(), filt_y0_.clear(), filt_ramp_.clear();
+    for (std::size_t i = 0; i < band_.size(); ++i)
+    {
+      filt_k_.push_back(band_[i].k), filt_x0_.push_back(band_x0_[i]), filt_y0_.push_back(band_y0_[i]);
+      filt_ramp_.push_back((la + lb * w_.fe_weight(band_y0_[i])) / (la + lb));
+    }
+    for (std::size_t i = 0; i < near_k_.size(); ++i)
+      if (near_dist_[i] < la)
+      {
+        filt_k_.push_back(near_k_[i]), filt_x0_.push_back(near_x0_[i]), filt_y0_.push_back(near_y0_[i]);
+        filt_ramp_.push_back((la - near_dist_[i]) / (la + lb));
+      }
+    const std::size_t nb = filt_k_.size();
     filter_start_.assign(1, 0);
     filter_j_.clear(), filter_w_.clear();
     std::vector<double> rxs, rys;
+    const int degree = 2;
+    auto basis = [](int deg, double x, double y, double *b)
+    {
+      b[0] = 1.0;
+      if (deg >= 1)
+        b[1] = x, b[2] = y;
+      if (deg >= 2)
+        b[3] = x * x, b[4] = x * y, b[5] = y * y;
+      return deg == 0 ? 1 : deg == 1 ? 3 : 6;
+    };
+    // neighbours by bins along x at least cut wide (the band is a strip; periodic
+    // bins wrap, and a row of fewer than 3 bins is searched whole, each bin once)
+    const bool px = s_.box.periodic_x;
+    double xmin = 1e300, xmax = -1e300;
+    for (std::size_t i = 0; i < nb; ++i)
+      xmin = std::min(xmin, filt_x0_[i]), xmax = std::max(xmax, filt_x0_[i]);
+    const double span = std::max(px ? s_.box.lx : xmax - xmin, cut);
+    const int nbx = std::max(1, static_cast<int>(std::floor(span / cut)));
+    auto bin_of = [&](double x)
+    {
+      double t = (x - (px ? 0.0 : xmin)) / span;
+      if (px)
+        t -= std::floor(t);
+      return std::min(nbx - 1, std::max(0, static_cast<int>(t * nbx)));
+    };
+    std::vector<std::vector<std::size_t>> bins(static_cast<std::size_t>(nbx));
+    for (std::size_t i = 0; i < nb; ++i)
+      bins[static_cast<std::size_t>(bin_of(filt_x0_[i]))].push_back(i);
+    std::vector<int> near_bins;
     for (std::size_t i = 0; i < nb; ++i)
     {
       const std::size_t s0 = filter_j_.size();
       rxs.clear(), rys.clear();
-      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-      for (std::size_t j = 0; j < nb; ++j)
+      near_bins.clear();
+      const int bi = bin_of(filt_x0_[i]);
+      for (int db = -1; db <= 1; ++db)
       {
-        double rx = band_x0_[j] - band_x0_[i], ry = band_y0_[j] - band_y0_[i];
+        int bb = bi + db;
+        if (px)
+          bb = (bb % nbx + nbx) % nbx;
+        if (bb < 0 || bb >= nbx || std::find(near_bins.begin(), near_bins.end(), bb) != near_bins.end())
+          continue;
+        near_bins.push_back(bb);
+      }
+      for (int bb : near_bins)
+      for (std::size_t j : bins[static_cast<std::size_t>(bb)])
+      {
+        double rx = filt_x0_[j] - filt_x0_[i], ry = filt_y0_[j] - filt_y0_[i];
         if (std::abs(ry) > cut)
           continue;
         s_.box.minimum_image(rx, ry);
         const double r2 = rx * rx + ry * ry;
         if (r2 > cut * cut)
           continue;
-        const double wgt = s_.e.mass[band_[j].k] * std::exp(-0.5 * r2 / (sigma * sigma));
-        const Eigen::Vector3d b(1.0, rx / sigma, ry / sigma);
-        A += wgt * b * b.transpose();
+        const double wgt = s_.e.mass[filt_k_[j]] * std::exp(-0.5 * r2 / (sigma * sigma));
         filter_j_.push_back(j), filter_w_.push_back(wgt), rxs.push_back(rx / sigma), rys.push_back(ry / sigma);
       }
-      // the fit's value at X_i: e_1^T A^-1 sum w b v
-      const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
-      const bool linear = lu.rank() == 3 && std::abs(A.determinant()) > 1e-10 * std::pow(A(0, 0), 3);
-      const Eigen::Vector3d c1 = linear ? Eigen::Vector3d(lu.solve(Eigen::Vector3d(1, 0, 0)))
-                                        : Eigen::Vector3d(1.0 / A(0, 0), 0, 0);
+      // the fit's value at X_i: e_1^T A^-1 sum w b v, the highest degree <= degree
+      // whose moment matrix is well conditioned
+      Eigen::VectorXd c1;
+      double b[6];
+      int used = degree;
+      for (; used >= 0; --used)
+      {
+        const int n = basis(used, 0, 0, b);
+        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+        for (std::size_t q = s0; q < filter_j_.size(); ++q)
+        {
+          basis(used, rxs[q - s0], rys[q - s0], b);
+          const Eigen::Map<const Eigen::VectorXd> bv(b, n);
+          A += filter_w_[q] * bv * bv.transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+        if (used == 0 || es.eigenvalues().minCoeff() > 1e-6 * es.eigenvalues().maxCoeff())
+        {
+          c1 = A.ldlt().solve(Eigen::VectorXd::Unit(n, 0));
+          break;
+        }
+      }
+      const int n = basis(used, 0, 0, b);
       for (std::size_t q = s0; q < filter_j_.size(); ++q)
       {
         const std::size_t o = q - s0;
-        filter_w_[q] *= c1[0] + c1[1] * rxs[o] + c1[2] * rys[o];
+        basis(used, rxs[o], rys[o], b);
+        filter_w_[q] *= Eigen::Map<const Eigen::VectorXd>(b, n).dot(c1);
       }
       filter_start_.push_back(filter_j_.size());
     }
-    fine_x_.assign(nb, 0.0), fine_y_.assign(nb, 0.0);
-    filter_for_ = fine_damping_width;
+    fine_x_.assign(nb, 0.0), fine_y_.assign(nb, 0.0), filt_v_.assign(nb, 0.0);
+    filter_for_ = fine_damping_width, filter_layer_for_ = fine_damping_layer;
   }
 
   template <typename Value>
@@ -698,18 +821,23 @@ namespace coupling
       // Gaussian mean, -8.9e-8 J with this fit (a quarter of the work); this form
       // +3.1e-9 J, and the scene's balance closed to 0.64 % (docs/coupling.md).
       prepare_filter();
-      const std::size_t nb = band_.size();
+      const std::size_t nb = filt_k_.size(), nband = band_.size();
       for (int c = 0; c < 2; ++c)
       {
-        std::vector<double> &v = c == 0 ? vdx : vdy;
+        std::vector<double> &vb = c == 0 ? vdx : vdy;
+        std::vector<double> &ve = c == 0 ? s_.e.vx : s_.e.vy;
+        std::vector<double> &v = filt_v_;
+        std::copy(vb.begin(), vb.end(), v.begin());
+        for (std::size_t i = nband; i < nb; ++i)
+          v[i] = ve[filt_k_[i]];
         std::vector<double> &z = c == 0 ? fine_x_ : fine_y_;
         for (std::size_t i = 0; i < nb; ++i)
         {
           double g = 0;
           for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
             g += filter_w_[q] * v[filter_j_[q]];
-          const std::size_t k = band_[i].k;
-          const double f = 1.0 - std::exp(-fine_damping * w_.fe_weight(s_.e.y[k]) * dt);
+          const std::size_t k = filt_k_[i];
+          const double f = 1.0 - std::exp(-fine_damping * filt_ramp_[i] * dt);
           z[i] = f * s_.e.mass[k] * (v[i] - g);
         }
         // y = (I - G)^T z, dv = -y / m
@@ -717,13 +845,14 @@ namespace coupling
         for (std::size_t i = 0; i < nb; ++i)
           for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
             filter_y_[filter_j_[q]] -= filter_w_[q] * z[i];
-        std::vector<double> &ve = c == 0 ? s_.e.vx : s_.e.vy;
         for (std::size_t i = 0; i < nb; ++i)
         {
-          const std::size_t k = band_[i].k;
+          const std::size_t k = filt_k_[i];
           const double m = s_.e.mass[k], dv = -filter_y_[i] / m;
           damping_work_ -= 0.5 * m * (dv * (2.0 * v[i] + dv));
-          v[i] += dv, ve[k] += dv;
+          ve[k] += dv;
+          if (i < nband)
+            vb[i] += dv;
         }
       }
       return;

@@ -95,13 +95,21 @@ namespace coupling
     /// What the fine part is measured against (2026-12-13, an option): 0 (default):
     /// the FE velocity at the element (the DEM relaxes towards it, the momentum it
     /// loses goes to the cell's FE nodes); > 0: the width sigma / h of a Gaussian
-    /// moving least-squares fit (degree 1, mass-weighted, over the band's elements)
-    /// of the band velocities themselves, damped in the dissipative form
-    /// -(I - G)^T M F (I - G) v (a 1.5 h burst is 89 % fine, a 9 h wave 2 %). With
+    /// moving least-squares fit (degree 2, mass-weighted, over the band's elements
+    /// and those of the absorbing layer below) of the DEM velocities themselves,
+    /// damped in the dissipative form -(I - G)^T M F (I - G) v (at sigma = 0.6 h a
+    /// 1.5 h burst is 82 % fine, a 4 h wave 7 %, a 9 h wave 0.4 %). With
     /// the band-limited constraint below the FE interpolation is no longer the DEM's
     /// coarse motion, so the two options belong together (docs/coupling.md,
     /// "High-frequency burst").
     double fine_damping_width = 0.0;
+    /// With the filtered fine damping (fine_damping_width > 0): an absorbing layer
+    /// of this many h of DEM beyond the band's DEM end (0 .. max_fine_damping_layer,
+    /// 0 = none, the default) where the same filtered damping acts on the full DEM,
+    /// the rate ramped linearly from 0 at the layer's outer edge to fine_damping at
+    /// the band's FE end (docs/coupling.md, "High-frequency burst").
+    double fine_damping_layer = 0.0;
+    static constexpr double max_fine_damping_layer = 8.0;
     /// The constraint space (2026-12-13, an option; DESIGN.md 6 puts a multiplier
     /// on every overlap FE node): 0 (default): every node (g = 0 exactly); > 0:
     /// band-limited, g = 0 kept for the node profiles of each band column with Y
@@ -114,8 +122,11 @@ namespace coupling
     /// band-limited one leaves that part to the fine damping.
     double constraint_wavelength = 0.0;
     /// The band-limited constraint's end rows: their node profiles along x with X
-    /// wavelengths of at least this many h (the patch test needs the uniform one).
-    double constraint_end_wavelength = 8.0;
+    /// wavelengths of at least this many h (the patch test needs the uniform one;
+    /// Fourier modes on a periodic row). 4: every X wavelength a >= 4 h wave has
+    /// at any incidence (at 8, P at 4 h and 35-44 deg returned 1.6-1.8e-2; with
+    /// the absorbing layer the bursts these rows now hold return <= 6.6e-3).
+    double constraint_end_wavelength = 4.0;
     /// Energy the fine-fluctuation damping has removed (J, thickness d).
     double damping_work() const { return damping_work_; }
     /// Work of the pads' reactions on the FE (J, thickness d). The DEM books
@@ -199,6 +210,10 @@ namespace coupling
     };
     std::vector<BandElement> band_;
     std::vector<double> band_x0_, band_y0_; ///< the band elements' reference positions
+    /// the DEM elements beyond the band's DEM end within max_fine_damping_layer h
+    /// (reference positions, distance from the band's DEM end)
+    std::vector<std::size_t> near_k_;
+    std::vector<double> near_x0_, near_y0_, near_dist_;
     /// pads: FE interpolation of displacement and rotation at their reference
     /// positions (nodes, N, dN/dx, dN/dy)
     struct Pad
@@ -257,7 +272,11 @@ namespace coupling
     /// lam = the multipliers of constraint residual g (exact or band-limited)
     void solve_multipliers(const Eigen::VectorXd &minus_g, Eigen::VectorXd &lam) const;
     /// the Gaussian filter of the fine damping, built for fine_damping_width
-    double filter_for_ = -1.0;
+    double filter_for_ = -1.0, filter_layer_for_ = -1.0;
+    /// the filtered elements (the band's first, in band_ order, then the layer's):
+    /// DEM index, reference position, the rate's ramp (0..1)
+    std::vector<std::size_t> filt_k_;
+    std::vector<double> filt_x0_, filt_y0_, filt_ramp_, filt_v_;
     std::vector<std::size_t> filter_start_, filter_j_;
     std::vector<double> filter_w_;
     std::vector<double> fine_x_, fine_y_, filter_y_; ///< scratch: f m (I - G) v per component, (I - G)^T of it

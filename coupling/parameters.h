@@ -24,6 +24,9 @@ namespace coupling
     /// Handshake::fine_damping_width (sigma / h of the Gaussian filter; 0, the
     /// default: against the FE interpolation)
     double fine_damping_width = 0.0;
+    /// Handshake::fine_damping_layer (h of DEM beyond each band's DEM end damped
+    /// alike; 0, the default: none)
+    double fine_damping_layer = 0.0;
     /// Handshake::constraint_wavelength (h; 0, the default: the nodal constraint)
     double constraint_wavelength = 0.0;
     /// Handshake::lumped: the lumped multiplier solve instead of the exact one

@@ -104,6 +104,7 @@ namespace coupling
             [&](const dealii::Point<2> &p) { return curl(vfield, p); });
     c.hs->fine_damping = wc.fine_damping;
     c.hs->fine_damping_width = wc.fine_damping_width;
+    c.hs->fine_damping_layer = wc.fine_damping_layer;
     c.hs->constraint_wavelength = wc.constraint_wavelength;
     c.hs->lumped = wc.lumped;
     c.hs->correct_velocities();
@@ -270,6 +271,10 @@ namespace coupling
     }
     // 2 x kinetic energy on the incident side: of the reference alone, and of
     // the coupled velocities minus the reference's
+    // beyond the absorbing layer (Handshake::fine_damping_layer), if there is one:
+    // what the layer takes from the slow part of a packet still in it is damped,
+    // not sent back, but the difference from the undamped reference would count it
+    const double y_meas = y_b + wc.fine_damping_layer * h + 2 * row;
     auto reference_energies = [&](double &ref_side, double &diff)
     {
       double kr = 0, kd = 0;
@@ -277,7 +282,7 @@ namespace coupling
       {
         const auto &e = c.dem.e, &r = rdem->e;
         for (std::size_t k = 0; k < e.size(); ++k)
-          if (e.weight[k] == 1.0 && y_ref[k] > y_b + 2 * row)
+          if (e.weight[k] == 1.0 && y_ref[k] > y_meas)
           {
             const std::size_t q = k + offset;
             const double dvx = e.vx[k] - r.vx[q], dvy = e.vy[k] - r.vy[q], dom = e.omega[k] - r.omega[q];

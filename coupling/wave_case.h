@@ -50,6 +50,7 @@ namespace coupling
     double element_size = 1e-6; ///< d
     double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
     double fine_damping_width = 0.0;    ///< Handshake::fine_damping_width
+    double fine_damping_layer = 0.0;    ///< Handshake::fine_damping_layer
     double constraint_wavelength = 0.0; ///< Handshake::constraint_wavelength
     bool lumped = false;        ///< Handshake::lumped
     std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)

@@ -52,6 +52,12 @@ namespace app
                         "velocities themselves that the fine part is measured against, damped in a "
                         "dissipative form (with Constraint wavelength = 3 and Fine damping = 6e9 a 1.5 h "
                         "burst returns < 1 %, but a long wave loses up to 4e-3: docs/coupling.md).");
+      prm.declare_entry("Fine damping layer", num(c.fine_damping_layer), Patterns::Double(0, 8),
+                        "With Fine damping width > 0: an absorbing layer of this many FE cell "
+                        "heights h (0..8; 0 = none) of DEM beyond each band's DEM end, damped by the "
+                        "same filter, the rate ramped linearly from 0 at its outer edge to Fine "
+                        "damping at the band's FE end (docs/coupling.md). Damage must stay Safe "
+                        "distance away from the layer too.");
       prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
                         "0 (default): the velocity constraint on every band node; > 0 (0..64): "
                         "band-limited, kept for the band's node profiles with Y wavelengths of at "
@@ -180,6 +186,7 @@ namespace app
                                                        : coupling::WeightShape::linear;
       c.fine_damping = prm.get_double("Fine damping");
       c.fine_damping_width = prm.get_double("Fine damping width");
+      c.fine_damping_layer = prm.get_double("Fine damping layer");
       c.constraint_wavelength = prm.get_double("Constraint wavelength");
       c.lumped = prm.get("Multiplier solve") == "lumped";
       c.growth_ratio = prm.get_double("FE growth ratio");

@@ -33,7 +33,8 @@ namespace
 
   double reflected_fraction(Wave wave, bool dem_to_fem, double s, double &lambda_over_h,
                             double fine_damping = 0.0, double *lost = nullptr,
-                            std::size_t band_rows = 4, double width = 0.0, double wavelength = 0.0)
+                            std::size_t band_rows = 4, double width = 0.0, double wavelength = 0.0,
+                            double layer = 0.0)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -69,6 +70,7 @@ namespace
         { return wave == Wave::S ? -0.5 * dir * cw * fpp(p[1]) : 0.0; });
     c.hs->fine_damping = fine_damping;
     c.hs->fine_damping_width = width;
+    c.hs->fine_damping_layer = layer;
     c.hs->constraint_wavelength = wavelength;
     c.hs->correct_velocities();
     auto total = [&]()
@@ -322,49 +324,52 @@ TEST(HandshakeWaves, BaselinePureFe)
     }
 }
 
-// The burst with the two options of 2026-12-13 (docs/coupling.md, "High-frequency
-// burst"): the band-limited constraint (Y wavelengths >= 3 h) and the fine damping
-// against the band velocities' own Gaussian fit (sigma 0.5 h, dissipative form),
-// at 6e9 1/s. Measured (4 cells): the 1.5 h burst returns P 7.9e-3 / 2.8e-3, S
-// 7.2e-3 / 1.2e-3 (0 / 26 deg), the 4 h packets DEM -> FE <= 8.1e-3 (P, 30 deg).
-// What keeps these options from being the default: a long pulse loses 1.9e-3..4.1e-3
-// of its energy to the damping (limit 1e-3), printed as a KNOWN GAP.
-TEST(HandshakeWaves, BandLimitedConstraintAndFilteredDampingTakeTheBurst)
+// The filtered handshake (2026-12-13, docs/coupling.md, "High-frequency burst"):
+// the band-limited constraint (Y wavelengths >= 3 h; end rows X >= 4 h), the fine
+// damping against the DEM velocities' own degree-2 Gaussian fit (sigma 0.6 h,
+// dissipative form) and an absorbing layer of 4 h of DEM beyond the band, at 4e9
+// 1/s (d = 1 um). Measured (wave_test, 4 cells, DEM -> FE, 0-45 deg): the 1.5 h
+// burst returns <= 9.2e-3 (S at 19 deg; P <= 3.0e-3), the 4 h packets <= 3.0e-3;
+// a long pulse loses P 2.0e-4, S 5.9e-4. The burst's reflection is measured beyond
+// the layer (what the layer takes from the slow part of a packet still in it is
+// damped, not sent back: wave_case.cc).
+TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
 {
-  auto run = [](Wave w, double lh, double ang)
+  auto run = [&](Wave w, double lh, double ang, bool dem_to_fem = true)
   {
     coupling::WaveCase wc;
     wc.wave = w == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
-    wc.dem_to_fem = true, wc.lambda_over_h = lh, wc.angle_deg = ang, wc.fine_damping = 6e9;
-    wc.fine_damping_width = 0.5, wc.constraint_wavelength = 3.0;
+    wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lh, wc.angle_deg = ang, wc.fine_damping = 4e9;
+    wc.fine_damping_width = 0.6, wc.fine_damping_layer = 4.0, wc.constraint_wavelength = 3.0;
     return coupling::run_wave_case(wc);
   };
   for (Wave w : {Wave::P, Wave::S})
   {
-    for (double ang : {0.0, 26.0})
+    // the issue's burst gate, at the angles where the sweep found the burst worst
+    // (S: 15-19 deg, whose X wavelengths the end rows hold; P: 0-10 deg)
+    for (double ang : {0.0, 10.0, 19.0, 26.0})
     {
       const coupling::WaveResult r = run(w, 1.5, ang);
-      std::printf("band-limited, filtered: burst %s at 1.5 h, %.1f deg returns %.3g\n",
+      std::printf("filtered handshake: burst %s at 1.5 h, %.1f deg returns %.3g\n",
                   w == Wave::P ? "P" : "S", r.angle_deg, r.reflected_reference);
       EXPECT_LT(r.reflected_reference, 2e-2); // the issue's burst gate
     }
-    for (double ang : {0.0, 30.0})
-    {
-      const coupling::WaveResult r = run(w, 4.0, ang);
-      std::printf("band-limited, filtered: %s at 4 h, %.1f deg returns %.3g\n", w == Wave::P ? "P" : "S",
-                  r.angle_deg, r.reflected_reference);
-      EXPECT_LT(r.reflected_reference, 1e-2); // the issue's 4 h gate
-    }
+    for (bool down : {true, false})
+      for (double ang : {0.0, 30.0})
+      {
+        const coupling::WaveResult r = run(w, 4.0, ang, down);
+        std::printf("filtered handshake: %s at 4 h, %.1f deg, %s returns %.3g\n", w == Wave::P ? "P" : "S",
+                    r.angle_deg, down ? "DEM -> FE" : "FE -> DEM", r.reflected_reference);
+        EXPECT_LT(r.reflected_reference, 1e-2); // the issue's 4 h gate
+      }
     double l, lost_d = 0, lost_u = 0;
-    reflected_fraction(w, true, 2.5e-6, l, 6e9, &lost_d, 4, 0.5, 3.0);
-    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.5, 3.0);
-    std::printf("KNOWN GAP band-limited, filtered, %s: a long pulse loses %.3g (limit 1e-3)\n",
+    reflected_fraction(w, true, 2.5e-6, l, 4e9, &lost_d, 4, 0.6, 3.0, 4.0);
+    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.6, 3.0, 4.0);
+    std::printf("filtered handshake, %s: a long pulse loses %.3g to the damping (limit 1e-3)\n",
                 w == Wave::P ? "P" : "S", lost_d - lost_u);
     // the damping takes energy, never gives it (the dissipative form)
     EXPECT_GT(lost_d - lost_u, 0.0);
-    if (std::getenv("FDC_KNOWN_GAPS"))
-    {
-      EXPECT_LT(lost_d - lost_u, 1e-3);
-    }
+    // the issue's bound for a long wave crossing the overlap with damping on
+    EXPECT_LT(lost_d - lost_u, 1e-3);
   }
 }
