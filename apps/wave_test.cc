@@ -58,21 +58,22 @@ namespace
     prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
-    prm.declare_entry("Fine damping", "1e9", Patterns::Double(0, 1e12),
+    // the defaults: the filtered handshake, as coupled_slide's (coupling/parameters.h)
+    prm.declare_entry("Fine damping", "4e9", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
-                      "the band, 0..1e12 (0 = off; 1e9, 4 % of the DEM's step rate at d = 1 "
-                      "um, the slide scenes' default: all gated cases pass with it).");
-    prm.declare_entry("Fine damping width", "0", Patterns::Double(0, 4),
-                      "0 (default): the fine damping against the FE velocity at the element; "
-                      "> 0 (0..4): against a Gaussian fit of this width sigma / h of the band's "
-                      "DEM velocities, in a dissipative form.");
-    prm.declare_entry("Fine damping layer", "0", Patterns::Double(0, 8),
-                      "With Fine damping width > 0: an absorbing layer of this many h (0..8; 0 = "
-                      "none) of DEM beyond the band's DEM end, filtered-damped alike, the rate "
-                      "ramped from 0 at its outer edge to Fine damping at the band's FE end.");
-    prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
-                      "0 (default): the nodal velocity constraint; > 0 (0..64): band-limited to "
-                      "node profiles with Y wavelengths of at least this many h.");
+                      "the band, 0..1e12 (0 = off; 4e9 at d = 1 um, scaled as 1 / d: with the "
+                      "three defaults below every gated case and the burst pass).");
+    prm.declare_entry("Fine damping width", "0.6", Patterns::Double(0, 4),
+                      "> 0 (0..4; default 0.6): the fine damping against a degree-2 Gaussian fit "
+                      "of this width sigma / h of the DEM velocities, in a dissipative form; 0: "
+                      "against the FE velocity at the element (the plain method).");
+    prm.declare_entry("Fine damping layer", "4", Patterns::Double(0, 8),
+                      "With Fine damping width > 0: an absorbing layer of this many h (0..8; "
+                      "default 4; 0 = none) of DEM beyond the band's DEM end, damped alike, the "
+                      "rate ramped from 0 at its outer edge to Fine damping at the band's FE end.");
+    prm.declare_entry("Constraint wavelength", "3", Patterns::Double(0, 64),
+                      "> 0 (0..64; default 3): the velocity constraint band-limited to node "
+                      "profiles with Y wavelengths of at least this many h; 0: on every node.");
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),

@@ -37,6 +37,15 @@ namespace coupling
       throw std::invalid_argument("Coupling/DEM layer thickness must be >= 0 m");
     if (cp.overlap_cells < 1)
       throw std::invalid_argument("Coupling/Overlap cells must be >= 1");
+    // the absorbing layer damps the DEM beyond the band: it must stay inside the
+    // DEM layer (below the surface's valleys), or it would damp the contact zone
+    if (cp.fine_damping_width > 0.0 && cp.fine_damping_layer * std::sqrt(3.0) * d >= cp.dem_layer &&
+        cp.fine_damping_layer > 0.0)
+      throw std::invalid_argument(
+          "Coupling/Fine damping layer = " + num(cp.fine_damping_layer) + " h (" +
+          num(cp.fine_damping_layer * std::sqrt(3.0) * d) +
+          " m, h = DEM/Element size x sqrt(3)) must be thinner than Coupling/DEM layer thickness = " +
+          num(cp.dem_layer) + " m: lower it (0 = none) or raise the layer");
     if (!(cp.growth_ratio >= 1.0))
       throw std::invalid_argument("Coupling/FE growth ratio must be >= 1");
     if (!(cp.max_cell >= 2 * d))

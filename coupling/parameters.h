@@ -15,20 +15,26 @@ namespace coupling
     /// 3.5e-2 there (wave_test, docs/coupling.md)
     unsigned int overlap_cells = 4;
     WeightShape shape = WeightShape::linear;
-    /// Handshake::fine_damping, 1/s: takes the fine part of the waves the band
-    /// would send back (P at 30 deg, 4 h: 1.3e-2 -> 8.5e-3) and costs a long
-    /// wave (9 h) 1.4e-4..6.8e-4 of its energy. Not needed for stability any more:
-    /// until the band's volumetric forces carried the element weights, a mode of
-    /// the band's FE-end row grew without it (docs/coupling.md).
-    double fine_damping = 1e9;
-    /// Handshake::fine_damping_width (sigma / h of the Gaussian filter; 0, the
-    /// default: against the FE interpolation)
-    double fine_damping_width = 0.0;
-    /// Handshake::fine_damping_layer (h of DEM beyond each band's DEM end damped
-    /// alike; 0, the default: none)
-    double fine_damping_layer = 0.0;
-    /// Handshake::constraint_wavelength (h; 0, the default: the nodal constraint)
-    double constraint_wavelength = 0.0;
+    // The handshake's defaults are the filtered handshake (2026-12-13; the
+    // Handshake class keeps DESIGN.md 6's plain method as its own defaults): with
+    // these four every wave gate holds at d = 1 um (1.5 h bursts <= 9.2e-3 at
+    // 0-45 deg, 4 h <= 3.0e-3 both ways, 8 h <= 1.2e-4, a long pulse loses
+    // <= 5.9e-4; HandshakeWaves.FilteredHandshakeTakesTheBurstAndSparesLongWaves,
+    // docs/coupling.md). The plain method (rate 1e9, width 0, layer 0,
+    // wavelength 0) returned 0.15-0.42 of a burst.
+    /// Handshake::fine_damping, 1/s at the band's FE end (4e9 at d = 1 um; the
+    /// waves' frequencies scale as 1 / d, so a scene of d = 2 um takes 2e9). Not
+    /// needed for stability (coupled_slide_stable_without_fine_damping).
+    double fine_damping = 4e9;
+    /// Handshake::fine_damping_width: sigma / h of the degree-2 Gaussian fit the
+    /// fine part is measured against (0: against the FE interpolation)
+    double fine_damping_width = 0.6;
+    /// Handshake::fine_damping_layer: h of DEM beyond each band's DEM end damped
+    /// alike (must be thinner than dem_layer; damage is kept Safe distance away
+    /// from it too)
+    double fine_damping_layer = 4.0;
+    /// Handshake::constraint_wavelength (h; 0: the nodal constraint)
+    double constraint_wavelength = 3.0;
     /// Handshake::lumped: the lumped multiplier solve instead of the exact one
     bool lumped = false;
     double growth_ratio = 1.2;  ///< FE cell height growth away from the band

@@ -43,15 +43,16 @@ namespace app
                         "patch test exactly and reflects less (docs/coupling.md).");
       prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
                         "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
-                        "0 = off). It absorbs the fine part of the waves the band would send back "
-                        "(1e9: the wave gates hold at 30 deg, 4 h) and costs a long wave < 1e-3 of "
-                        "its energy; the coupling is stable without it (docs/coupling.md).");
+                        "0 = off). It absorbs the fine part of the waves the band would send back; "
+                        "with the defaults below, 4e9 at d = 1 um (scale it as 1 / d) meets every "
+                        "wave gate and costs a long wave < 1e-3 of its energy; the coupling is "
+                        "stable without it (docs/coupling.md).");
       prm.declare_entry("Fine damping width", num(c.fine_damping_width), Patterns::Double(0, 4),
-                        "0 (default): the fine damping relaxes the band's DEM velocities towards the "
-                        "FE velocity; > 0 (0..4): the width sigma / h of a Gaussian fit of the band "
-                        "velocities themselves that the fine part is measured against, damped in a "
-                        "dissipative form (with Constraint wavelength = 3 and Fine damping = 6e9 a 1.5 h "
-                        "burst returns < 1 %, but a long wave loses up to 4e-3: docs/coupling.md).");
+                        "> 0 (0..4; default 0.6): the width sigma / h of the degree-2 Gaussian fit of "
+                        "the DEM velocities that the fine part is measured against, damped in a "
+                        "dissipative form; 0: the fine damping relaxes the band's DEM velocities "
+                        "towards the FE velocity (DESIGN.md 6's plain method: a 1.5 h burst returns "
+                        "up to 0.42; docs/coupling.md).");
       prm.declare_entry("Fine damping layer", num(c.fine_damping_layer), Patterns::Double(0, 8),
                         "With Fine damping width > 0: an absorbing layer of this many FE cell "
                         "heights h (0..8; 0 = none) of DEM beyond each band's DEM end, damped by the "
@@ -59,11 +60,11 @@ namespace app
                         "damping at the band's FE end (docs/coupling.md). Damage must stay Safe "
                         "distance away from the layer too.");
       prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
-                        "0 (default): the velocity constraint on every band node; > 0 (0..64): "
-                        "band-limited, kept for the band's node profiles with Y wavelengths of at "
-                        "least this many FE cell heights h (discrete prolate spheroidal sequences of "
-                        "each node column, and the end rows' profiles along x); use with Fine "
-                        "damping width > 0 (docs/coupling.md).");
+                        "> 0 (0..64; default 3): band-limited, the velocity constraint kept for the "
+                        "band's node profiles with Y wavelengths of at least this many FE cell "
+                        "heights h (discrete prolate spheroidal sequences of each node column, and "
+                        "the end rows' profiles along x with X wavelengths >= 4 h); use with Fine "
+                        "damping width > 0; 0: the constraint on every band node (docs/coupling.md).");
       prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
                         "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
                         "factorisation; lumped: the multiplier matrix replaced by its row sums (one "

@@ -77,6 +77,9 @@ TEST(CoupledSlide, PressedContactMatchesPureDem)
   const Pressed a = press(pure);
   coupling::CoupledSlideParameters cp;
   cp.dem_layer = 12e-6;
+  // d = 2 um: no absorbing layer (4 h = 13.9 um would not fit the 12 um layer),
+  // the rate scaled to d as slide_quick.prm does (the press is static anyway)
+  cp.fine_damping_layer = 0.0, cp.fine_damping = 2e9;
   coupling::CoupledSlide cs(mat, dp, sp, rp, cp);
   const Pressed b = press(cs.run());
   const double applied = sp.pressure * pure.scene.area;
@@ -114,13 +117,15 @@ TEST(CoupledSlide, DamageMarginsFollowTheLayer)
   const auto dp = press_dem();
   auto rp = press_run();
   rp.press_hold = 2e-7;
-  double margin[2];
-  bool thin[2];
-  const double layers[2] = {2e-6, 12e-6};
-  for (int k = 0; k < 2; ++k)
+  double margin[3];
+  bool thin[3];
+  const double layers[3] = {2e-6, 12e-6, 12e-6};
+  for (int k = 0; k < 3; ++k)
   {
     coupling::CoupledSlideParameters cp;
     cp.dem_layer = layers[k];
+    // no absorbing layer, but in the third run one of 1 h (d sqrt(3) = 3.46 um)
+    cp.fine_damping_layer = k == 2 ? 1.0 : 0.0, cp.fine_damping = 2e9;
     coupling::CoupledSlide cs(mat, dp, sp, rp, cp);
     press(cs.run());
     margin[k] = cs.margins(true).plastic;
@@ -133,4 +138,7 @@ TEST(CoupledSlide, DamageMarginsFollowTheLayer)
   EXPECT_FALSE(thin[1]);
   // the band moved down by about 10 um (rows of d sqrt(3)/2 round it)
   EXPECT_NEAR(margin[1] - margin[0], 10e-6, 2e-6);
+  // the margins count from the absorbing layer's outer edge: 1 h less (the
+  // damping is not exactly the same, so the plastic reach may differ by a row)
+  EXPECT_NEAR(margin[1] - margin[2], std::sqrt(3.0) * 2e-6, 1e-6);
 }
