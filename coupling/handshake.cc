@@ -616,7 +616,8 @@ namespace coupling
       }
       filter_start_.push_back(filter_j_.size());
     }
-    fine_x_.assign(nb, 0.0), fine_y_.assign(nb, 0.0), filt_v_.assign(nb, 0.0);
+    fine_z_.assign(2 * nb, 0.0), filter_y_.assign(2 * nb, 0.0), filt_v_.assign(2 * nb, 0.0);
+    filt_f_.clear();
     filter_for_ = fine_damping_width, filter_layer_for_ = fine_damping_layer;
   }
 
@@ -822,34 +823,50 @@ namespace coupling
       // +3.1e-9 J, and the scene's balance closed to 0.64 % (docs/coupling.md).
       prepare_filter();
       const std::size_t nb = filt_k_.size(), nband = band_.size();
+      // the per-step factors f (one exp per element when the rate or dt changes)
+      if (filt_f_for_[0] != fine_damping || filt_f_for_[1] != dt || filt_f_.size() != nb)
+      {
+        filt_f_.resize(nb);
+        for (std::size_t i = 0; i < nb; ++i)
+          filt_f_[i] = 1.0 - std::exp(-fine_damping * filt_ramp_[i] * dt);
+        filt_f_for_[0] = fine_damping, filt_f_for_[1] = dt;
+      }
+      // both components in one pass over the filter's rows (x, y interleaved)
+      double *v = filt_v_.data(), *z = fine_z_.data(), *y = filter_y_.data();
+      for (std::size_t i = 0; i < nband; ++i)
+        v[2 * i] = vdx[i], v[2 * i + 1] = vdy[i];
+      for (std::size_t i = nband; i < nb; ++i)
+        v[2 * i] = s_.e.vx[filt_k_[i]], v[2 * i + 1] = s_.e.vy[filt_k_[i]];
+      for (std::size_t i = 0; i < nb; ++i)
+      {
+        double gx = 0, gy = 0;
+        for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+        {
+          const double w = filter_w_[q];
+          const std::size_t j = filter_j_[q];
+          gx += w * v[2 * j], gy += w * v[2 * j + 1];
+        }
+        const double fm = filt_f_[i] * s_.e.mass[filt_k_[i]];
+        z[2 * i] = fm * (v[2 * i] - gx), z[2 * i + 1] = fm * (v[2 * i + 1] - gy);
+      }
+      // y = (I - G)^T z, dv = -y / m
+      std::copy(z, z + 2 * nb, y);
+      for (std::size_t i = 0; i < nb; ++i)
+        for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+        {
+          const double w = filter_w_[q];
+          const std::size_t j = filter_j_[q];
+          y[2 * j] -= w * z[2 * i], y[2 * j + 1] -= w * z[2 * i + 1];
+        }
       for (int c = 0; c < 2; ++c)
       {
         std::vector<double> &vb = c == 0 ? vdx : vdy;
         std::vector<double> &ve = c == 0 ? s_.e.vx : s_.e.vy;
-        std::vector<double> &v = filt_v_;
-        std::copy(vb.begin(), vb.end(), v.begin());
-        for (std::size_t i = nband; i < nb; ++i)
-          v[i] = ve[filt_k_[i]];
-        std::vector<double> &z = c == 0 ? fine_x_ : fine_y_;
-        for (std::size_t i = 0; i < nb; ++i)
-        {
-          double g = 0;
-          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
-            g += filter_w_[q] * v[filter_j_[q]];
-          const std::size_t k = filt_k_[i];
-          const double f = 1.0 - std::exp(-fine_damping * filt_ramp_[i] * dt);
-          z[i] = f * s_.e.mass[k] * (v[i] - g);
-        }
-        // y = (I - G)^T z, dv = -y / m
-        filter_y_.assign(z.begin(), z.end());
-        for (std::size_t i = 0; i < nb; ++i)
-          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
-            filter_y_[filter_j_[q]] -= filter_w_[q] * z[i];
         for (std::size_t i = 0; i < nb; ++i)
         {
           const std::size_t k = filt_k_[i];
-          const double m = s_.e.mass[k], dv = -filter_y_[i] / m;
-          damping_work_ -= 0.5 * m * (dv * (2.0 * v[i] + dv));
+          const double m = s_.e.mass[k], dv = -y[2 * i + c] / m;
+          damping_work_ -= 0.5 * m * (dv * (2.0 * v[2 * i + c] + dv));
           ve[k] += dv;
           if (i < nband)
             vb[i] += dv;

@@ -276,10 +276,13 @@ namespace coupling
     /// the filtered elements (the band's first, in band_ order, then the layer's):
     /// DEM index, reference position, the rate's ramp (0..1)
     std::vector<std::size_t> filt_k_;
-    std::vector<double> filt_x0_, filt_y0_, filt_ramp_, filt_v_;
+    std::vector<double> filt_x0_, filt_y0_, filt_ramp_;
     std::vector<std::size_t> filter_start_, filter_j_;
     std::vector<double> filter_w_;
-    std::vector<double> fine_x_, fine_y_, filter_y_; ///< scratch: f m (I - G) v per component, (I - G)^T of it
+    /// scratch, x and y interleaved: the velocities, f m (I - G) v, (I - G)^T of it
+    std::vector<double> filt_v_, fine_z_, filter_y_;
+    std::vector<double> filt_f_; ///< per filtered element, 1 - exp(-rate ramp dt)
+    double filt_f_for_[2] = {-1.0, -1.0}; ///< the rate and dt of filt_f_
     void prepare_filter();
   };
 } // namespace coupling
