@@ -814,13 +814,14 @@ namespace coupling
     if (fine_damping_width > 0.0)
     {
       // against the filter: the force -(I - G)^T M F (I - G) v (F the ramped rates,
-      // per step f = 1 - exp(-rate w dt)), which takes energy for every v (its power
+      // per step f = 1 - exp(-rate ramp dt), the ramp fixed by the reference
+      // positions), which takes energy for every v (its power
       // is -|(I - G) v|^2 in M F) and keeps the momentum (G 1 = 1: the columns of
       // (I - G)^T M F sum to 0), so no FE share is needed. The first form tried, the
       // velocities relaxed by -f (I - G) v like the FE-interpolation form, put energy
       // in: the plane-strain quick scene booked -1.0e-7 J of damping with a plain
-      // Gaussian mean, -8.9e-8 J with this fit (a quarter of the work); this form
-      // +3.1e-9 J, and the scene's balance closed to 0.64 % (docs/coupling.md).
+      // Gaussian mean, -8.9e-8 J with the degree-1 fit (a quarter of the work); this
+      // form +3.1e-9 J, and the scene's balance closed to 0.64 % (docs/coupling.md).
       prepare_filter();
       const std::size_t nb = filt_k_.size(), nband = band_.size();
       // the per-step factors f (one exp per element when the rate or dt changes)

@@ -159,7 +159,7 @@ namespace
   VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0,
                                     double amplitude = 0.02,
                                     coupling::WeightShape shape = coupling::WeightShape::linear,
-                                    bool lumped = false)
+                                    bool lumped = false, bool filtered = false)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -169,6 +169,8 @@ namespace
     c.hs->at_half_step = half_step;
     c.hs->fine_damping = fine_damping;
     c.hs->lumped = lumped;
+    if (filtered) // the scenes' default handshake (coupling/parameters.h)
+      c.hs->constraint_wavelength = 3.0, c.hs->fine_damping_width = 0.6, c.hs->fine_damping_layer = 4.0;
     VibrationResult r{};
     r.g0 = c.hs->correct_velocities();
     r.r0 = c.hs->residual();
@@ -357,6 +359,32 @@ TEST(Handshake, UndampedCouplingKeepsItsEnergyOver1e5Steps)
               "(ratio %.3g)\n",
               rate, rate_q, rate_q / rate);
   EXPECT_LT(rate_q, 0.5 * rate);
+}
+
+// The same for the filtered handshake, the scenes' default (band-limited
+// constraint, filtered damping with its absorbing layer): undamped over 1e5
+// steps it keeps its energy as the nodal constraint does (the constraint is an
+// exact projection on its subspace; the residual is R g), and with the damping
+// on it only takes energy and keeps the momentum (G 1 = 1 over the band and
+// the layer).
+TEST(Handshake, FilteredHandshakeKeepsItsEnergyAndOnlyDampsIt)
+{
+  const VibrationResult u = coupled_vibration(true, 100000, 0.0, 0.02, coupling::WeightShape::linear, false, true);
+  EXPECT_LT(u.worst_r, 1e-10); // the constraint bound (on R g)
+  EXPECT_LT(u.worst_p, 1e-10); // momentum to rounding
+  EXPECT_LT(u.worst_cd, 1e-4); // the energy bound, as the nodal constraint
+  EXPECT_LT(u.worst_e, 5e-4);
+  const VibrationResult d = coupled_vibration(true, 4000, 4e9, 0.02, coupling::WeightShape::linear, false, true);
+  std::printf("filtered handshake: undamped 1e5 steps, conserved-energy error %.3g, integer-step "
+              "%.3g, residual %.3g; damped (4e9 1/s) 4000 steps: damping took %.3g, energy at the "
+              "end %+.3g\n",
+              u.worst_cd, u.worst_e, u.worst_r, d.damped, d.e_end);
+  EXPECT_LT(d.worst_r, 1e-10);
+  EXPECT_LT(d.worst_p, 1e-10);
+  EXPECT_GT(d.damped, 0.0);
+  EXPECT_LT(d.e_end, 0.0);
+  // the smooth standing wave (what the mesh carries) is nearly untouched
+  EXPECT_GT(d.e_end, -5e-3);
 }
 
 // Cosine weights (the other Weight function): before the element-weighted P
