@@ -62,7 +62,7 @@ namespace
     prm.declare_entry("Fine damping", "4e9", Patterns::Double(0, 1e12),
                       "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
                       "the band, 0..1e12 (0 = off; 4e9 at d = 1 um, scaled as 1 / d: with the "
-                      "three defaults below every gated case and the burst pass).");
+                      "two defaults below every gated case and the burst pass).");
     prm.declare_entry("Fine damping width", "0.6", Patterns::Double(0, 4),
                       "> 0 (0..4; default 0.6): the fine damping against a degree-2 Gaussian fit "
                       "of this width sigma / h of the DEM velocities, in a dissipative form; 0: "
@@ -71,9 +71,10 @@ namespace
                       "With Fine damping width > 0: an absorbing layer of this many h (0..8; "
                       "default 4; 0 = none) of DEM beyond the band's DEM end, damped alike, the "
                       "rate ramped from 0 at its outer edge to Fine damping at the band's FE end.");
-    prm.declare_entry("Constraint wavelength", "3", Patterns::Double(0, 64),
-                      "> 0 (0..64; default 3): the velocity constraint band-limited to node "
-                      "profiles with Y wavelengths of at least this many h; 0: on every node.");
+    prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
+                      "0 (default): the velocity constraint on every node; > 0 (0..64): "
+                      "band-limited to node profiles with Y wavelengths of at least this many h "
+                      "(and the end rows' X wavelengths >= 4 h).");
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),

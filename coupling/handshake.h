@@ -123,9 +123,12 @@ namespace coupling
     double constraint_wavelength = 0.0;
     /// The band-limited constraint's end rows: their node profiles along x with X
     /// wavelengths of at least this many h (the patch test needs the uniform one;
-    /// Fourier modes on a periodic row). 4: every X wavelength a >= 4 h wave has
-    /// at any incidence (at 8, P at 4 h and 35-44 deg returned 1.6-1.8e-2; with
-    /// the absorbing layer the bursts these rows now hold return <= 6.6e-3).
+    /// Fourier modes on a periodic row, DPSS otherwise). 4: every X wavelength a
+    /// >= 4 h wave has at any incidence. Without the absorbing layer no cut works
+    /// (at 8 h, P at 4 h and 35-44 deg returned 1.6-1.8e-2; at 4 h, the bursts at
+    /// 15-19 deg up to 0.107); with it, 4 h gives bursts <= 9.2e-3 against the
+    /// nodal constraint's 1.25e-2, but the modes' global support makes R A R^T's
+    /// factor dense on long rows (docs/coupling.md).
     double constraint_end_wavelength = 4.0;
     /// Energy the fine-fluctuation damping has removed (J, thickness d).
     double damping_work() const { return damping_work_; }

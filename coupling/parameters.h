@@ -16,12 +16,12 @@ namespace coupling
     unsigned int overlap_cells = 4;
     WeightShape shape = WeightShape::linear;
     // The handshake's defaults are the filtered handshake (2026-12-13; the
-    // Handshake class keeps DESIGN.md 6's plain method as its own defaults): with
-    // these four every wave gate holds at d = 1 um (1.5 h bursts <= 9.2e-3 at
-    // 0-45 deg, 4 h <= 3.0e-3 both ways, 8 h <= 1.2e-4, a long pulse loses
+    // Handshake class keeps DESIGN.md 6's plain method as its own defaults): the
+    // nodal constraint with the damping below; every wave gate holds at d = 1 um
+    // (1.5 h bursts <= 1.25e-2 at 0-45 deg, 4 h <= 3.0e-3, a long pulse loses
     // <= 5.9e-4; HandshakeWaves.FilteredHandshakeTakesTheBurstAndSparesLongWaves,
-    // docs/coupling.md). The plain method (rate 1e9, width 0, layer 0,
-    // wavelength 0) returned 0.15-0.42 of a burst.
+    // docs/coupling.md). The plain method (rate 1e9, width 0, layer 0) returned
+    // 0.15-0.42 of a burst.
     /// Handshake::fine_damping, 1/s at the band's FE end (4e9 at d = 1 um; the
     /// waves' frequencies scale as 1 / d, so a scene of d = 2 um takes 2e9). Not
     /// needed for stability (coupled_slide_stable_without_fine_damping).
@@ -33,8 +33,10 @@ namespace coupling
     /// alike (must be thinner than dem_layer; damage is kept Safe distance away
     /// from it too)
     double fine_damping_layer = 4.0;
-    /// Handshake::constraint_wavelength (h; 0: the nodal constraint)
-    double constraint_wavelength = 3.0;
+    /// Handshake::constraint_wavelength (h; 0, the default: the nodal constraint;
+    /// 3 with the filtered damping: bursts <= 9.2e-3, but a dense solve on long
+    /// rows: the paper's scene 1.63x slower than the nodal one)
+    double constraint_wavelength = 0.0;
     /// Handshake::lumped: the lumped multiplier solve instead of the exact one
     bool lumped = false;
     double growth_ratio = 1.2;  ///< FE cell height growth away from the band

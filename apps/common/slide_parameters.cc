@@ -44,7 +44,7 @@ namespace app
       prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
                         "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
                         "0 = off). It absorbs the fine part of the waves the band would send back; "
-                        "with the defaults below, 4e9 at d = 1 um (scale it as 1 / d) meets every "
+                        "with the two defaults below, 4e9 at d = 1 um (scale it as 1 / d) meets every "
                         "wave gate and costs a long wave < 1e-3 of its energy; the coupling is "
                         "stable without it (docs/coupling.md).");
       prm.declare_entry("Fine damping width", num(c.fine_damping_width), Patterns::Double(0, 4),
@@ -60,11 +60,12 @@ namespace app
                         "damping at the band's FE end (docs/coupling.md). Damage must stay Safe "
                         "distance away from the layer too.");
       prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
-                        "> 0 (0..64; default 3): band-limited, the velocity constraint kept for the "
-                        "band's node profiles with Y wavelengths of at least this many FE cell "
-                        "heights h (discrete prolate spheroidal sequences of each node column, and "
-                        "the end rows' profiles along x with X wavelengths >= 4 h); use with Fine "
-                        "damping width > 0; 0: the constraint on every band node (docs/coupling.md).");
+                        "0 (default): the velocity constraint on every band node; > 0 (0..64): "
+                        "band-limited, kept for the band's node profiles with Y wavelengths of at "
+                        "least this many FE cell heights h (discrete prolate spheroidal sequences of "
+                        "each node column, and the end rows' profiles along x with X wavelengths "
+                        ">= 4 h); use with Fine damping width > 0. 3 halves the worst burst but the "
+                        "end rows' modes make the solve dense on long rows (docs/coupling.md).");
       prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
                         "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
                         "factorisation; lumped: the multiplier matrix replaced by its row sums (one "

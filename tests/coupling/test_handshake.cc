@@ -169,7 +169,7 @@ namespace
     c.hs->at_half_step = half_step;
     c.hs->fine_damping = fine_damping;
     c.hs->lumped = lumped;
-    if (filtered) // the scenes' default handshake (coupling/parameters.h)
+    if (filtered) // the band-limited constraint (an option) and the filtered damping
       c.hs->constraint_wavelength = 3.0, c.hs->fine_damping_width = 0.6, c.hs->fine_damping_layer = 4.0;
     VibrationResult r{};
     r.g0 = c.hs->correct_velocities();
@@ -361,12 +361,11 @@ TEST(Handshake, UndampedCouplingKeepsItsEnergyOver1e5Steps)
   EXPECT_LT(rate_q, 0.5 * rate);
 }
 
-// The same for the filtered handshake, the scenes' default (band-limited
-// constraint, filtered damping with its absorbing layer): undamped over 1e5
-// steps it keeps its energy as the nodal constraint does (the constraint is an
-// exact projection on its subspace; the residual is R g), and with the damping
-// on it only takes energy and keeps the momentum (G 1 = 1 over the band and
-// the layer).
+// The same for the band-limited constraint (an option) with the filtered damping
+// and its absorbing layer (the scenes' default damping): undamped over 1e5 steps
+// it keeps its energy as the nodal constraint does (the constraint is an exact
+// projection on its subspace; the residual is R g), and with the damping on it
+// only takes energy and keeps the momentum (G 1 = 1 over the band and the layer).
 TEST(Handshake, FilteredHandshakeKeepsItsEnergyAndOnlyDampsIt)
 {
   const VibrationResult u = coupled_vibration(true, 100000, 0.0, 0.02, coupling::WeightShape::linear, false, true);

@@ -324,15 +324,16 @@ TEST(HandshakeWaves, BaselinePureFe)
     }
 }
 
-// The filtered handshake (2026-12-13, docs/coupling.md, "High-frequency burst"):
-// the band-limited constraint (Y wavelengths >= 3 h; end rows X >= 4 h), the fine
-// damping against the DEM velocities' own degree-2 Gaussian fit (sigma 0.6 h,
-// dissipative form) and an absorbing layer of 4 h of DEM beyond the band, at 4e9
-// 1/s (d = 1 um). Measured (wave_test, 4 cells, DEM -> FE, 0-45 deg): the 1.5 h
-// burst returns <= 9.2e-3 (S at 19 deg; P <= 3.0e-3), the 4 h packets <= 3.0e-3;
-// a long pulse loses P 2.0e-4, S 5.9e-4. The burst's reflection is measured beyond
-// the layer (what the layer takes from the slow part of a packet still in it is
-// damped, not sent back: wave_case.cc).
+// The filtered handshake, the scenes' default (2026-12-13, docs/coupling.md,
+// "High-frequency burst"): the nodal constraint, the fine damping against the DEM
+// velocities' own degree-2 Gaussian fit (sigma 0.6 h, dissipative form) and an
+// absorbing layer of 4 h of DEM beyond the band, at 4e9 1/s (d = 1 um). Measured
+// (wave_test, 4 cells, DEM -> FE, 0-45 deg): the 1.5 h burst returns <= 1.25e-2
+// (S at 26 deg; P <= 3.0e-3), the 4 h packets <= 3.0e-3; a long pulse loses P
+// 2.0e-4, S 5.9e-4. The burst's reflection is measured beyond the layer (what the
+// layer takes from the slow part of a packet still in it is damped, not sent back:
+// wave_case.cc). With the band-limited constraint (3 h) on top, the option: the
+// bursts <= 9.2e-3 (S, 19 deg).
 TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
 {
   auto run = [&](Wave w, double lh, double ang, bool dem_to_fem = true)
@@ -340,7 +341,7 @@ TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
     coupling::WaveCase wc;
     wc.wave = w == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
     wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lh, wc.angle_deg = ang, wc.fine_damping = 4e9;
-    wc.fine_damping_width = 0.6, wc.fine_damping_layer = 4.0, wc.constraint_wavelength = 3.0;
+    wc.fine_damping_width = 0.6, wc.fine_damping_layer = 4.0, wc.constraint_wavelength = 0.0;
     return coupling::run_wave_case(wc);
   };
   for (Wave w : {Wave::P, Wave::S})
@@ -363,8 +364,8 @@ TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
         EXPECT_LT(r.reflected_reference, 1e-2); // the 4 h gate
       }
     double l, lost_d = 0, lost_u = 0;
-    reflected_fraction(w, true, 2.5e-6, l, 4e9, &lost_d, 4, 0.6, 3.0, 4.0);
-    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.6, 3.0, 4.0);
+    reflected_fraction(w, true, 2.5e-6, l, 4e9, &lost_d, 4, 0.6, 0.0, 4.0);
+    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.6, 0.0, 4.0);
     std::printf("filtered handshake, %s: a long pulse loses %.3g to the damping (limit 1e-3)\n",
                 w == Wave::P ? "P" : "S", lost_d - lost_u);
     // the damping takes energy, never gives it (the dissipative form)
