@@ -274,7 +274,8 @@ namespace coupling
     // beyond the absorbing layer (Handshake::fine_damping_layer), if there is one:
     // what the layer takes from the slow part of a packet still in it is damped,
     // not sent back, but the difference from the undamped reference would count it
-    const double y_meas = y_b + wc.fine_damping_layer * h + 2 * row;
+    const double layer = wc.fine_damping_width > 0.0 ? wc.fine_damping_layer : 0.0; // acts only then
+    const double y_meas = y_b + layer * h + 2 * row;
     auto reference_energies = [&](double &ref_side, double &diff)
     {
       double kr = 0, kd = 0;
