@@ -39,11 +39,9 @@ namespace coupling
       throw std::invalid_argument("Coupling/Overlap cells must be >= 1");
     // the absorbing layer damps the DEM beyond the band: it must stay inside the
     // DEM layer (below the surface's valleys), or it would damp the contact zone
-    if (cp.fine_damping_width > 0.0 && cp.fine_damping_layer * std::sqrt(3.0) * d >= cp.dem_layer &&
-        cp.fine_damping_layer > 0.0)
+    if (cp.absorbing_layer(d) > 0.0 && cp.absorbing_layer(d) >= cp.dem_layer)
       throw std::invalid_argument(
-          "Coupling/Fine damping layer = " + num(cp.fine_damping_layer) + " h (" +
-          num(cp.fine_damping_layer * std::sqrt(3.0) * d) +
+          "Coupling/Fine damping layer = " + num(cp.fine_damping_layer) + " h (" + num(cp.absorbing_layer(d)) +
           " m, h = DEM/Element size x sqrt(3)) must be thinner than Coupling/DEM layer thickness = " +
           num(cp.dem_layer) + " m: lower it (0 = none) or raise the layer");
     if (!(cp.growth_ratio >= 1.0))
@@ -286,9 +284,7 @@ namespace coupling
     const double yb = lower_body ? lower.y_dem : upper.y_dem;
     // from the outer edge of the absorbing layer, if there is one (its DEM is
     // damped: Handshake::fine_damping_layer)
-    const double layer = cp_.fine_damping_width > 0.0
-                             ? cp_.fine_damping_layer * std::sqrt(3.0) * run_->sys.prm.element_size
-                             : 0.0;
+    const double layer = cp_.absorbing_layer(run_->sys.prm.element_size);
     auto m = [&](double y)
     {
       if (std::abs(y) > 1e299)
@@ -322,7 +318,7 @@ namespace coupling
         if (v < cp_.safe_distance * d)
         {
           os << sep << what << " within " << v / d << " d of the " << body << " overlap band"
-             << (cp_.fine_damping_width > 0.0 && cp_.fine_damping_layer > 0.0 ? "'s absorbing layer" : "");
+             << (cp_.absorbing_layer(d) > 0.0 ? "'s absorbing layer" : "");
           sep = "; ";
         }
       };

@@ -463,12 +463,12 @@ namespace coupling
         const Eigen::MatrixXd V = s_.box.periodic_x ? fourier_modes(nx, w_end) : dpss(nx, w_end);
         for (int m = 0; m < V.cols(); ++m, ++nc)
           for (int j = 0; j < nx; ++j)
-            if (V(j, m) != 0.0) // the nodal rows' zeros would fill R's pattern
-              tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], V(j, m));
+            tr.emplace_back(nc, rown[static_cast<std::size_t>(j)], V(j, m));
       }
     }
     r_.resize(nc, n);
     r_.setFromTriplets(tr.begin(), tr.end());
+    r_.prune(0.0); // exact zeros of the profiles (sines at 0, identity columns) would fill R A R^T
     const Eigen::SparseMatrix<double> ar = r_ * a_ * Eigen::SparseMatrix<double>(r_.transpose());
     solver_r_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(ar);
     if (solver_r_->info() != Eigen::Success)
@@ -509,23 +509,24 @@ namespace coupling
     if (!(fine_damping_layer >= 0.0 && fine_damping_layer <= max_fine_damping_layer))
       throw std::invalid_argument("coupling::Handshake: fine_damping_layer must be in [0, " +
                                   std::to_string(max_fine_damping_layer) + "] h");
-    const double sigma = fine_damping_width * std::sqrt(3.0) * s_.prm.element_size, cut = 3.0 * sigma;
+    const double h = std::sqrt(3.0) * s_.prm.element_size;
+    const double sigma = fine_damping_width * h, cut = 3.0 * sigma;
     // the filtered elements: the band's, then the absorbing layer's (their
     // reference positions, DEM indices and the rate's ramp from 0 at the layer's
     // outer edge, linear in y up to 1 at the band's FE end; the band's part is the
     // FE weight's profile when there is no layer)
-    const double h = std::sqrt(3.0) * s_.prm.element_size, la = fine_damping_layer * h;
-    const double lb = w_.height();
-    filt_k_.clear(), filt_x0_.clear(), filt_y0_.clear(), filt_ramp_.clear();
+    const double la = fine_damping_layer * h, lb = w_.height();
+    std::vector<double> filt_x0, filt_y0; // reference positions, for the set-up only
+    filt_k_.clear(), filt_ramp_.clear();
     for (std::size_t i = 0; i < band_.size(); ++i)
     {
-      filt_k_.push_back(band_[i].k), filt_x0_.push_back(band_x0_[i]), filt_y0_.push_back(band_y0_[i]);
+      filt_k_.push_back(band_[i].k), filt_x0.push_back(band_x0_[i]), filt_y0.push_back(band_y0_[i]);
       filt_ramp_.push_back((la + lb * w_.fe_weight(band_y0_[i])) / (la + lb));
     }
     for (std::size_t i = 0; i < near_k_.size(); ++i)
       if (near_dist_[i] < la)
       {
-        filt_k_.push_back(near_k_[i]), filt_x0_.push_back(near_x0_[i]), filt_y0_.push_back(near_y0_[i]);
+        filt_k_.push_back(near_k_[i]), filt_x0.push_back(near_x0_[i]), filt_y0.push_back(near_y0_[i]);
         filt_ramp_.push_back((la - near_dist_[i]) / (la + lb));
       }
     const std::size_t nb = filt_k_.size();
@@ -547,7 +548,7 @@ namespace coupling
     const bool px = s_.box.periodic_x;
     double xmin = 1e300, xmax = -1e300;
     for (std::size_t i = 0; i < nb; ++i)
-      xmin = std::min(xmin, filt_x0_[i]), xmax = std::max(xmax, filt_x0_[i]);
+      xmin = std::min(xmin, filt_x0[i]), xmax = std::max(xmax, filt_x0[i]);
     const double span = std::max(px ? s_.box.lx : xmax - xmin, cut);
     const int nbx = std::max(1, static_cast<int>(std::floor(span / cut)));
     auto bin_of = [&](double x)
@@ -559,14 +560,14 @@ namespace coupling
     };
     std::vector<std::vector<std::size_t>> bins(static_cast<std::size_t>(nbx));
     for (std::size_t i = 0; i < nb; ++i)
-      bins[static_cast<std::size_t>(bin_of(filt_x0_[i]))].push_back(i);
+      bins[static_cast<std::size_t>(bin_of(filt_x0[i]))].push_back(i);
     std::vector<int> near_bins;
     for (std::size_t i = 0; i < nb; ++i)
     {
       const std::size_t s0 = filter_j_.size();
       rxs.clear(), rys.clear();
       near_bins.clear();
-      const int bi = bin_of(filt_x0_[i]);
+      const int bi = bin_of(filt_x0[i]);
       for (int db = -1; db <= 1; ++db)
       {
         int bb = bi + db;
@@ -579,7 +580,7 @@ namespace coupling
       for (int bb : near_bins)
       for (std::size_t j : bins[static_cast<std::size_t>(bb)])
       {
-        double rx = filt_x0_[j] - filt_x0_[i], ry = filt_y0_[j] - filt_y0_[i];
+        double rx = filt_x0[j] - filt_x0[i], ry = filt_y0[j] - filt_y0[i];
         if (std::abs(ry) > cut)
           continue;
         s_.box.minimum_image(rx, ry);

@@ -277,9 +277,9 @@ namespace coupling
     /// the Gaussian filter of the fine damping, built for fine_damping_width
     double filter_for_ = -1.0, filter_layer_for_ = -1.0;
     /// the filtered elements (the band's first, in band_ order, then the layer's):
-    /// DEM index, reference position, the rate's ramp (0..1)
+    /// DEM index, the rate's ramp (0..1)
     std::vector<std::size_t> filt_k_;
-    std::vector<double> filt_x0_, filt_y0_, filt_ramp_;
+    std::vector<double> filt_ramp_;
     std::vector<std::size_t> filter_start_, filter_j_;
     std::vector<double> filter_w_;
     /// scratch, x and y interleaved: the velocities, f m (I - G) v, (I - G)^T of it

@@ -33,6 +33,12 @@ namespace coupling
     /// alike (must be thinner than dem_layer; damage is kept Safe distance away
     /// from it too)
     double fine_damping_layer = 4.0;
+    /// The absorbing layer's thickness in m for element size d (0 unless the
+    /// filtered damping is on: the layer acts only then)
+    double absorbing_layer(double d) const
+    {
+      return fine_damping_width > 0.0 ? fine_damping_layer * 1.7320508075688772 * d : 0.0;
+    }
     /// Handshake::constraint_wavelength (h; 0, the default: the nodal constraint;
     /// 3 with the filtered damping: bursts <= 9.2e-3, but a dense solve on long
     /// rows: the paper's scene 1.63x slower than the nodal one)
