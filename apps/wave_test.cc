@@ -4,12 +4,16 @@
 // through the overlap band of a periodic coupled column (coupling/wave_case.h)
 // and writes
 //   waves.csv     one row per case: wave, incidence_deg, direction,
-//                 wavelength_over_h, reflected_energy_fraction (the split
-//                 measure at normal incidence, else the total left), the total,
-//                 the measure used, steps;
+//                 wavelength_over_h, reflected_energy_fraction (against the
+//                 reference of the incident side's model, a fraction of the
+//                 energy that reached the band: coupling/wave_case.h), the total,
+//                 the measure used, steps, the other measures, and
+//                 incident_fraction (the share of the packet that reached the
+//                 band; nan as the fraction when it is below 1e-3);
 //   waves.png     reflected energy against wavelength / h, one curve per case;
-//   summary.json  the cases, the gates of DESIGN.md 6 (< 1 % at >= 4 h, < 0.1 %
-//                 at >= 8 h) and how many cases meet them.
+//   summary.json  the cases, the gates of DESIGN.md 6 and issue 6 (< 1 % at >= 4 h,
+//                 < 0.1 % at >= 8 h, < 2 % for a DEM burst of <= 1.5 h) and how
+//                 many cases meet them.
 //
 //   wave_test [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
 #include "apps/common/cli.h"
@@ -23,8 +27,10 @@
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace
 {
@@ -37,6 +43,8 @@ namespace
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
     double fine_damping = 0.0, fine_damping_width = 0.0, fine_damping_layer = 0.0, constraint_wavelength = 0.0;
+    double fine_damping_ramp_power = 1.0;
+    bool fine_damping_rotations = false;
     bool lumped = false;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
@@ -67,10 +75,17 @@ namespace
                       "> 0 (0..4; default 0.6): the fine damping against a degree-2 Gaussian fit "
                       "of this width sigma / h of the DEM velocities, in a dissipative form; 0: "
                       "against the FE velocity at the element (the plain method).");
-    prm.declare_entry("Fine damping layer", "4", Patterns::Double(0, 8),
-                      "With Fine damping width > 0: an absorbing layer of this many h (0..8; "
+    prm.declare_entry("Fine damping layer", "4", Patterns::Double(0, 16),
+                      "With Fine damping width > 0: an absorbing layer of this many h (0..16; "
                       "default 4; 0 = none) of DEM beyond the band's DEM end, damped alike, the "
                       "rate ramped from 0 at its outer edge to Fine damping at the band's FE end.");
+    prm.declare_entry("Fine damping ramp power", "1", Patterns::Double(1, 8),
+                      "The ramp's shape, 1..8: the rate rises as t^p, t linear from 0 at the "
+                      "layer's outer edge to 1 at the band's FE end (1, default: linear; 3 over "
+                      "a 16 h layer takes the 1 h bursts: parameters/wave_burst.prm).");
+    prm.declare_entry("Fine damping rotations", "false", Patterns::Bool(),
+                      "With Fine damping width > 0: damp the fine part of the DEM rotations too "
+                      "(the element spin against the fitted velocities' spin); false by default.");
     prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
                       "0 (default): the velocity constraint on every node; > 0 (0..64): "
                       "band-limited to node profiles with Y wavelengths of at least this many h "
@@ -101,6 +116,8 @@ namespace
     l.fine_damping = prm.get_double("Fine damping");
     l.fine_damping_width = prm.get_double("Fine damping width");
     l.fine_damping_layer = prm.get_double("Fine damping layer");
+    l.fine_damping_ramp_power = prm.get_double("Fine damping ramp power");
+    l.fine_damping_rotations = prm.get_bool("Fine damping rotations");
     l.constraint_wavelength = prm.get_double("Constraint wavelength");
     l.lumped = prm.get("Multiplier solve") == "lumped";
     l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
@@ -153,11 +170,13 @@ int main(int argc, char **argv)
     std::ostringstream csv;
     csv << "wave,incidence_deg,direction,wavelength_over_h,reflected_energy_fraction,"
            "reflected_total_fraction,measure,requested_incidence_deg,steps,"
-           "reflected_outgoing_fraction,reflected_reference_fraction,reference_left_fraction\n";
+           "reflected_outgoing_fraction,reflected_reference_fraction,reference_left_fraction,"
+           "incident_fraction\n";
     csv.precision(10);
     std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> series;
     std::size_t k = 0, meets = 0, gated = 0;
-    double worst4 = 0, worst8 = 0, worst_any = 0;
+    double worst4 = 0, worst8 = 0, worst_any = 0, worst_burst = 0;
+    std::size_t bursts = 0, bursts_meet = 0;
     for (auto w : list.waves)
       for (bool down : list.directions)
         for (double ang : list.angles)
@@ -175,31 +194,50 @@ int main(int argc, char **argv)
             wc.fine_damping = list.fine_damping;
             wc.fine_damping_width = list.fine_damping_width;
             wc.fine_damping_layer = list.fine_damping_layer;
+            wc.fine_damping_ramp_power = list.fine_damping_ramp_power;
+            wc.fine_damping_rotations = list.fine_damping_rotations;
             wc.constraint_wavelength = list.constraint_wavelength;
             wc.lumped = list.lumped;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
-            const coupling::WaveResult r = coupling::run_wave_case(wc);
+            coupling::WaveResult r;
+            try
+            {
+              r = coupling::run_wave_case(wc);
+            }
+            catch (const std::invalid_argument &e) // a case the column cannot hold
+            {
+              ++k;
+              std::printf("  [%zu/%zu] %s, lambda %.3g h: skipped (%s)\n", k, n,
+                          title.str().c_str(), lh, e.what());
+              continue;
+            }
             // the measure: against the pure-DEM reference (DEM -> FE, any angle and
             // wavelength), else the 1-D split (FE -> DEM, normal), else the total left
-            const bool refm = r.reflected_reference >= 0, split = r.reflected_split >= 0;
-            const double refl =
-                refm ? r.reflected_reference : (split ? r.reflected_split : r.reflected_total);
-            const char *measure = refm ? "reference" : (split ? "outgoing" : "total");
+            // (the reference's fraction is of the energy that reached the band; when
+            // almost none did, < 1e-3 of the packet, there is no figure: nan)
+            const bool ran = r.incident_fraction >= 0, refm = r.reflected_reference >= 0,
+                       split = r.reflected_split >= 0;
+            const double refl = ran ? (refm ? r.reflected_reference : std::nan(""))
+                                    : (split ? r.reflected_split : r.reflected_total);
+            const char *measure = ran ? (refm ? "reference" : "none_arrived")
+                                      : (split ? "outgoing" : "total");
             ++k;
-            std::printf("  [%zu/%zu] %s, lambda %.3g h, %.1f deg: reflected %.3g (%s), %zu steps%s\n",
+            std::printf("  [%zu/%zu] %s, lambda %.3g h, %.1f deg: reflected %.3g (%s), %zu steps",
                         k, n, title.str().c_str(), lh, r.angle_deg, refl,
-                        refm ? (down ? "against the pure-DEM reference" : "against the pure-FE reference")
-                             : (split ? "outgoing wave" : "total left"),
-                        r.steps,
-                        refm && r.reference_left > 1e-2 ? " (the reference still holds part of "
-                                                          "the packet: too slow)"
-                                                        : "");
+                        ran ? (down ? "against the pure-DEM reference" : "against the pure-FE reference")
+                            : (split ? "outgoing wave" : "total left"),
+                        r.steps);
+            if (ran && r.reference_left > 1e-2)
+              std::printf(" (of the %.3g of the packet that reached the band; the rest is "
+                          "still on its way: too slow)",
+                          r.incident_fraction);
+            std::printf("\n");
             std::fflush(stdout);
             csv << (w == coupling::WaveType::P ? "P" : "S") << ',' << r.angle_deg << ','
                 << (down ? "dem_to_fem" : "fem_to_dem") << ',' << lh << ',' << refl << ','
                 << r.reflected_total << ',' << measure << ',' << ang << ',' << r.steps << ','
                 << r.reflected_split << ',' << r.reflected_reference << ',' << r.reference_left
-                << '\n';
+                << ',' << r.incident_fraction << '\n';
             series.back().second.push_back({lh, refl});
             worst_any = std::max(worst_any, refl);
             if (lh >= 4)
@@ -208,6 +246,12 @@ int main(int argc, char **argv)
               ++gated;
               meets += refl < gate ? 1 : 0;
               (lh >= 8 ? worst8 : worst4) = std::max(lh >= 8 ? worst8 : worst4, refl);
+            }
+            if (lh <= 1.5 && down) // the burst gate: a DEM burst returns < 2 %
+            {
+              ++bursts;
+              bursts_meet += refl < 2e-2 ? 1 : 0; // nan (none arrived) does not meet it
+              worst_burst = std::max(worst_burst, refl);
             }
           }
         }
@@ -224,6 +268,8 @@ int main(int argc, char **argv)
         .num("fine_damping_per_s", list.fine_damping)
         .num("fine_damping_width_h", list.fine_damping_width)
         .num("fine_damping_layer_h", list.fine_damping_layer)
+        .num("fine_damping_ramp_power", list.fine_damping_ramp_power)
+        .num("fine_damping_rotations", list.fine_damping_rotations ? 1.0 : 0.0)
         .num("constraint_wavelength_h", list.constraint_wavelength)
         .text("multiplier_solve", list.lumped ? "lumped" : "exact")
         .num("cases", static_cast<double>(n))
@@ -232,14 +278,21 @@ int main(int argc, char **argv)
         .num("worst_reflection_lambda_4h_to_8h", worst4)
         .num("worst_reflection_lambda_8h_and_more", worst8)
         .num("max_reflected_energy_fraction", worst_any)
+        .num("burst_cases", static_cast<double>(bursts))
+        .num("burst_cases_meeting_gate", static_cast<double>(bursts_meet))
+        .num("worst_burst_reflection", worst_burst)
         .num("overlap_cells", static_cast<double>(list.band_cells))
         .text("weight_function", list.shape == coupling::WeightShape::linear ? "linear" : "cosine")
-        .text("gates", "reflected < 1e-2 at lambda >= 4 h, < 1e-3 at lambda >= 8 h")
+        .text("gates", "reflected < 1e-2 at lambda >= 4 h, < 1e-3 at lambda >= 8 h; a DEM "
+                       "burst (lambda <= 1.5 h, dem_to_fem) < 2e-2")
         .num("wall_s", wall);
     dem::write_file_atomic(out.directory + "/summary.json", j.str());
     std::printf("\nsummary: %zu of %zu cases with lambda >= 4 h meet the gates; worst %.3g (4-8 h), "
                 "%.3g (>= 8 h); %.1f s\n",
                 meets, gated, worst4, worst8, wall);
+    if (bursts > 0)
+      std::printf("         %zu of %zu DEM bursts (lambda <= 1.5 h) return < 2e-2; worst %.3g\n",
+                  bursts_meet, bursts, worst_burst);
     if (out.picture)
     {
       const std::string dat = out.directory + "/waves_plot.dat";

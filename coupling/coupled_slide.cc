@@ -154,6 +154,8 @@ namespace coupling
       b->hs->fine_damping = cp.fine_damping;
       b->hs->fine_damping_width = cp.fine_damping_width;
       b->hs->fine_damping_layer = cp.fine_damping_layer;
+      b->hs->fine_damping_ramp_power = cp.fine_damping_ramp_power;
+      b->hs->fine_damping_rotations = cp.fine_damping_rotations;
       b->hs->constraint_wavelength = cp.constraint_wavelength;
       b->hs->lumped = cp.lumped;
     }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <map>
 #include <stdexcept>
@@ -504,11 +505,14 @@ namespace coupling
   // 1.9e-5..1.7e-4 to this one, the 1.5 h burst still 64 % fine at sigma = 0.5 h.
   void Handshake::prepare_filter()
   {
-    if (filter_for_ == fine_damping_width && filter_layer_for_ == fine_damping_layer)
+    if (filter_for_ == fine_damping_width && filter_layer_for_ == fine_damping_layer &&
+        filter_power_for_ == fine_damping_ramp_power)
       return;
     if (!(fine_damping_layer >= 0.0 && fine_damping_layer <= max_fine_damping_layer))
       throw std::invalid_argument("coupling::Handshake: fine_damping_layer must be in [0, " +
                                   std::to_string(max_fine_damping_layer) + "] h");
+    if (!(fine_damping_ramp_power >= 1.0 && fine_damping_ramp_power <= 8.0))
+      throw std::invalid_argument("coupling::Handshake: fine_damping_ramp_power must be in [1, 8]");
     const double h = std::sqrt(3.0) * s_.prm.element_size;
     const double sigma = fine_damping_width * h, cut = 3.0 * sigma;
     // the filtered elements: the band's, then the absorbing layer's (their
@@ -530,10 +534,12 @@ namespace coupling
         filt_ramp_.push_back((la - near_dist_[i]) / (la + lb));
       }
     const std::size_t nb = filt_k_.size();
+    if (fine_damping_ramp_power != 1.0)
+      for (double &r : filt_ramp_)
+        r = std::pow(r, fine_damping_ramp_power);
     filter_start_.assign(1, 0);
-    filter_j_.clear(), filter_w_.clear();
+    filter_j_.clear(), filter_w_.clear(), filter_sx_.clear(), filter_sy_.clear(), filt_spin_.clear();
     std::vector<double> rxs, rys;
-    const int degree = 2;
     auto basis = [](int deg, double x, double y, double *b)
     {
       b[0] = 1.0;
@@ -541,7 +547,9 @@ namespace coupling
         b[1] = x, b[2] = y;
       if (deg >= 2)
         b[3] = x * x, b[4] = x * y, b[5] = y * y;
-      return deg == 0 ? 1 : deg == 1 ? 3 : 6;
+      if (deg >= 3)
+        b[6] = x * x * x, b[7] = x * x * y, b[8] = x * y * y, b[9] = y * y * y;
+      return (deg + 1) * (deg + 2) / 2;
     };
     // neighbours by bins along x at least cut wide (the band is a strip; periodic
     // bins wrap, and a row of fewer than 3 bins is searched whole, each bin once)
@@ -590,40 +598,62 @@ namespace coupling
         const double wgt = s_.e.mass[filt_k_[j]] * std::exp(-0.5 * r2 / (sigma * sigma));
         filter_j_.push_back(j), filter_w_.push_back(wgt), rxs.push_back(rx / sigma), rys.push_back(ry / sigma);
       }
-      // the fit's value at X_i: e_1^T A^-1 sum w b v, the highest degree <= degree
-      // whose moment matrix is well conditioned
-      Eigen::VectorXd c1;
-      double b[6];
-      int used = degree;
-      for (; used >= 0; --used)
+      // The fit at X_i: a^T A^-1 sum w b v over the stencil, for the highest degree
+      // <= deg whose moment matrix is well conditioned (returns it; the
+      // coefficients A^-1 e_c per unit vector c in `units`). The value: e_1 and
+      // degree 2. The gradient (the spin): e_2, e_3 over sigma (the basis is in
+      // r / sigma) and degree 3. On a symmetric stencil the cubic terms do not
+      // touch the value, but they are the gradient's leading error: degree 2
+      // leaves (k sigma)^2 / 2 of a wave's gradient as "fine" (8.8 % of the
+      // spin of a 9 h wave at sigma = 0.6 h; the long S pulse lost 1.3e-3 to the
+      // damping of the rotations that way, against the 1e-3).
+      auto fit = [&](int deg, std::initializer_list<int> units, std::vector<Eigen::VectorXd> &cs)
       {
-        const int n = basis(used, 0, 0, b);
-        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-        for (std::size_t q = s0; q < filter_j_.size(); ++q)
+        double b[10];
+        for (int used = deg; used >= 0; --used)
         {
-          basis(used, rxs[q - s0], rys[q - s0], b);
-          const Eigen::Map<const Eigen::VectorXd> bv(b, n);
-          A += filter_w_[q] * bv * bv.transpose();
+          const int n = basis(used, 0, 0, b);
+          Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+          for (std::size_t q = s0; q < filter_j_.size(); ++q)
+          {
+            basis(used, rxs[q - s0], rys[q - s0], b);
+            const Eigen::Map<const Eigen::VectorXd> bv(b, n);
+            A += filter_w_[q] * bv * bv.transpose();
+          }
+          const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+          if (used == 0 || es.eigenvalues().minCoeff() > 1e-6 * es.eigenvalues().maxCoeff())
+          {
+            const auto ldlt = A.ldlt();
+            cs.clear();
+            for (int u : units)
+              if (u < n)
+                cs.push_back(ldlt.solve(Eigen::VectorXd::Unit(n, u)));
+            return used;
+          }
         }
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
-        if (used == 0 || es.eigenvalues().minCoeff() > 1e-6 * es.eigenvalues().maxCoeff())
-        {
-          c1 = A.ldlt().solve(Eigen::VectorXd::Unit(n, 0));
-          break;
-        }
-      }
-      const int n = basis(used, 0, 0, b);
+        return 0;
+      };
+      std::vector<Eigen::VectorXd> cv, cg;
+      const int used = fit(2, {0}, cv), used_g = fit(3, {1, 2}, cg);
+      filt_spin_.push_back(used_g >= 1 ? 1 : 0);
+      double b[10];
       for (std::size_t q = s0; q < filter_j_.size(); ++q)
       {
         const std::size_t o = q - s0;
-        basis(used, rxs[o], rys[o], b);
-        filter_w_[q] *= Eigen::Map<const Eigen::VectorXd>(b, n).dot(c1);
+        const double w0 = filter_w_[q];
+        int n = basis(used, rxs[o], rys[o], b);
+        filter_w_[q] = w0 * Eigen::Map<const Eigen::VectorXd>(b, n).dot(cv[0]);
+        n = basis(used_g, rxs[o], rys[o], b);
+        const Eigen::Map<const Eigen::VectorXd> bg(b, n);
+        filter_sx_.push_back(used_g >= 1 ? 0.5 * w0 * bg.dot(cg[1]) / sigma : 0.0); // -dvx/dy / 2
+        filter_sy_.push_back(used_g >= 1 ? 0.5 * w0 * bg.dot(cg[0]) / sigma : 0.0); // dvy/dx / 2
       }
       filter_start_.push_back(filter_j_.size());
     }
     fine_z_.assign(2 * nb, 0.0), filter_y_.assign(2 * nb, 0.0), filt_v_.assign(2 * nb, 0.0);
     filt_f_.clear();
     filter_for_ = fine_damping_width, filter_layer_for_ = fine_damping_layer;
+    filter_power_for_ = fine_damping_ramp_power;
   }
 
   template <typename Value>
@@ -863,6 +893,35 @@ namespace coupling
           const double w = filter_w_[q];
           const std::size_t j = filter_j_[q];
           y[2 * j] -= w * z[2 * i], y[2 * j + 1] -= w * z[2 * i + 1];
+        }
+      // the rotations' fine part, r = omega - S v (S v the fit's spin): the force
+      // -I F r on omega and S^T I F r on v, power -r^T I F r <= 0. S 1 = 0 (the
+      // momentum is kept) and S reproduces a rigid rotation (the fit is exact on
+      // linear fields: the angular momentum is kept, x S_x + y S_y = 1).
+      // Measured (2026-12-13, wave_test, 4 h layer, 4e9 1/s): a 1 h S burst at
+      // normal incidence returned 0.11 of what reached the band, 54 % of it in
+      // rotation; with this 5.6e-2 (with a 16 h layer and p = 3: 1.7e-2 -> 1.2e-2).
+      if (fine_damping_rotations)
+        for (std::size_t i = 0; i < nb; ++i)
+        {
+          if (!filt_spin_[i])
+            continue;
+          double spin = 0;
+          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+          {
+            const std::size_t j = filter_j_[q];
+            spin += filter_sy_[q] * v[2 * j + 1] - filter_sx_[q] * v[2 * j];
+          }
+          const std::size_t k = filt_k_[i];
+          const double om = s_.e.omega[k], zr = filt_f_[i] * s_.e.inertia[k] * (om - spin);
+          for (std::size_t q = filter_start_[i]; q < filter_start_[i + 1]; ++q)
+          {
+            const std::size_t j = filter_j_[q];
+            y[2 * j] += filter_sx_[q] * zr, y[2 * j + 1] -= filter_sy_[q] * zr;
+          }
+          const double dom = -zr / s_.e.inertia[k];
+          damping_work_ -= 0.5 * s_.e.inertia[k] * (dom * (2.0 * om + dom));
+          s_.e.omega[k] = om + dom;
         }
       for (int c = 0; c < 2; ++c)
       {

@@ -106,10 +106,24 @@ namespace coupling
     /// With the filtered fine damping (fine_damping_width > 0): an absorbing layer
     /// of this many h of DEM beyond the band's DEM end (0 .. max_fine_damping_layer,
     /// 0 = none, the default) where the same filtered damping acts on the full DEM,
-    /// the rate ramped linearly from 0 at the layer's outer edge to fine_damping at
-    /// the band's FE end (docs/coupling.md, "High-frequency burst").
+    /// the rate ramped from 0 at the layer's outer edge to fine_damping at the
+    /// band's FE end as t^fine_damping_ramp_power, t linear in y (docs/coupling.md,
+    /// "High-frequency burst").
     double fine_damping_layer = 0.0;
-    static constexpr double max_fine_damping_layer = 8.0;
+    static constexpr double max_fine_damping_layer = 16.0;
+    /// The ramp's power p >= 1 (1, linear, the default). A graded absorber: a
+    /// damping that rises steeply sends back the slow waves near the lattice's
+    /// zone edge (1 h), which need a long layer with a gentle onset (p = 3 over
+    /// 16 h: a 1 h S burst at normal incidence returns 1.2e-2 of what reached the
+    /// band, against 0.11 with 4 h and p = 1).
+    double fine_damping_ramp_power = 1.0;
+    /// With the filtered fine damping: damp the rotations' fine part too, the
+    /// element's spin omega against the fit's (half the curl of the fitted
+    /// velocities, from a degree-3 fit), at the same ramped rate. Off by default.
+    /// The zone-edge S wave carries half its energy in rotation; a long S wave's
+    /// rotation is "fine" by ~(k d)^2 too, so it costs the long S pulse 2.8e-4 of
+    /// its energy at 4e9 1/s over 4 h (docs/coupling.md).
+    bool fine_damping_rotations = false;
     /// The constraint space (2026-12-13, an option; DESIGN.md 6 puts a multiplier
     /// on every overlap FE node): 0 (default): every node (g = 0 exactly); > 0:
     /// band-limited, g = 0 kept for the node profiles of each band column with Y
@@ -275,13 +289,18 @@ namespace coupling
     /// lam = the multipliers of constraint residual g (exact or band-limited)
     void solve_multipliers(const Eigen::VectorXd &minus_g, Eigen::VectorXd &lam) const;
     /// the Gaussian filter of the fine damping, built for fine_damping_width
-    double filter_for_ = -1.0, filter_layer_for_ = -1.0;
+    double filter_for_ = -1.0, filter_layer_for_ = -1.0, filter_power_for_ = -1.0;
     /// the filtered elements (the band's first, in band_ order, then the layer's):
     /// DEM index, the rate's ramp (0..1)
     std::vector<std::size_t> filt_k_;
     std::vector<double> filt_ramp_;
     std::vector<std::size_t> filter_start_, filter_j_;
     std::vector<double> filter_w_;
+    /// the fit's spin at each filtered element, spin_i = sum_q (filter_sy_ v_y -
+    /// filter_sx_ v_x): half its curl, the gradient weights / 2 (0 where the fit
+    /// fell below degree 1, filt_spin_[i] = false there)
+    std::vector<double> filter_sx_, filter_sy_;
+    std::vector<char> filt_spin_;
     /// scratch, x and y interleaved: the velocities, f m (I - G) v, (I - G)^T of it
     std::vector<double> filt_v_, fine_z_, filter_y_;
     std::vector<double> filt_f_; ///< per filtered element, 1 - exp(-rate ramp dt)

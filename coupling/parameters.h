@@ -33,6 +33,11 @@ namespace coupling
     /// alike (must be thinner than dem_layer; damage is kept Safe distance away
     /// from it too)
     double fine_damping_layer = 4.0;
+    /// Handshake::fine_damping_ramp_power and fine_damping_rotations (the 1 h
+    /// bursts want 3 and true over a 16 h layer, thicker than the scenes' DEM
+    /// layers afford: docs/coupling.md)
+    double fine_damping_ramp_power = 1.0;
+    bool fine_damping_rotations = false;
     /// The absorbing layer's thickness in m for element size d (0 unless the
     /// filtered damping is on: the layer acts only then)
     double absorbing_layer(double d) const

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 namespace coupling
@@ -49,6 +50,17 @@ namespace coupling
     {
       const double lx = lambda / std::sin(angle_deg * M_PI / 180);
       c.nx = 2 * static_cast<std::size_t>(std::lround(lx / (2 * c.d)));
+      // two FE cells across at least: a column of 2 d holds no X wave the mesh
+      // can see (the packet's energies came out nan)
+      if (c.nx < 4)
+      {
+        std::ostringstream m;
+        m.precision(3);
+        m << "coupling::run_wave_case: lambda " << lambda_over_h << " h at " << angle_deg
+          << " deg has an X wavelength of " << lx / c.d
+          << " d; the periodic column needs >= 3 d (4 elements): use a smaller angle";
+        throw std::invalid_argument(m.str());
+      }
     }
     else
       c.nx = 4;
@@ -58,14 +70,19 @@ namespace coupling
     res.lambda_over_h = lambda_over_h;
     const double k = 2 * M_PI / lambda, kx = k * sn, ky = k * cs;
     const double sig = 1.2 * lambda; // envelope width in Y
-    const double travel = 6 * sig + 3 * h * static_cast<double>(wc.band_cells);
+    // the absorbing layer (Handshake::fine_damping_layer) acts only with the
+    // filtered damping (width > 0); a DEM -> FE packet starts beyond it, so that
+    // all of it is incident
+    const double layer_h =
+        dem_to_fem && wc.fine_damping_width > 0.0 ? wc.fine_damping_layer * h : 0.0;
+    const double travel = 6 * sig + 3 * h * static_cast<double>(wc.band_cells) + layer_h;
     c.band_rows = wc.band_cells;
     c.shape = wc.shape;
     c.fe_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / h)) + c.band_rows;
     c.dem_rows = static_cast<std::size_t>(std::ceil((2.5 * travel + 4 * sig) / row));
     const double fe_h = c.fe_rows * h, y_b = fe_h, y_a = fe_h - c.band_rows * h;
     const double dir = dem_to_fem ? 1.0 : -1.0; // travelling towards -y (DEM -> FE) or +y
-    const double y_c = dem_to_fem ? y_b + 3 * sig : y_a - 3 * sig;
+    const double y_c = dem_to_fem ? y_b + layer_h + 3 * sig : y_a - 3 * sig;
     const double M = fem::J2Material(c.mat, c.ps).p_wave_modulus();
     const double cw = std::sqrt((wave == WaveType::P ? M : c.mat.shear_modulus()) / c.mat.density);
     const double A = 1e-11;
@@ -105,6 +122,8 @@ namespace coupling
     c.hs->fine_damping = wc.fine_damping;
     c.hs->fine_damping_width = wc.fine_damping_width;
     c.hs->fine_damping_layer = wc.fine_damping_layer;
+    c.hs->fine_damping_ramp_power = wc.fine_damping_ramp_power;
+    c.hs->fine_damping_rotations = wc.fine_damping_rotations;
     c.hs->constraint_wavelength = wc.constraint_wavelength;
     c.hs->lumped = wc.lumped;
     c.hs->correct_velocities();
@@ -175,7 +194,7 @@ namespace coupling
     };
     const double e0 = side_energy();
     // until the envelope centre is 3 sigma beyond the band (at the Y speed cw cs)
-    const double t1 = (6 * sig + (y_b - y_a)) / (cw * cs);
+    const double t1 = (6 * sig + (y_b - y_a) + layer_h) / (cw * cs);
 
     // The reference of the incident side's model alone (wc.reference): DEM -> FE,
     // the same lattice continued down through the band and the FE block (rows on
@@ -274,8 +293,7 @@ namespace coupling
     // beyond the absorbing layer (Handshake::fine_damping_layer), if there is one:
     // what the layer takes from the slow part of a packet still in it is damped,
     // not sent back, but the difference from the undamped reference would count it
-    const double layer = wc.fine_damping_width > 0.0 ? wc.fine_damping_layer : 0.0; // acts only then
-    const double y_meas = y_b + layer * h + 2 * row;
+    const double y_meas = y_b + layer_h + 2 * row;
     auto reference_energies = [&](double &ref_side, double &diff)
     {
       double kr = 0, kd = 0;
@@ -314,25 +332,101 @@ namespace coupling
       if (rfe)
         rfe->step();
     };
+    // The packet's energy: the reference's total (kinetic + elastic) at the start,
+    // all of it on the incident side. 2 x kinetic would do for a travelling wave
+    // of the continuum only: the packet's velocities follow the continuum's
+    // omega = c k, and near the lattice's zone edge (1 h at normal incidence is
+    // the Y period of two DEM rows) its kinetic share at the start is not 1/2.
+    double e_ref0 = -1;
+    if (rdem)
+      e_ref0 = rdem->kinetic_energy() + rdem->elastic_energy();
+    else if (rfe)
+    {
+      const auto en = rfe->energy();
+      e_ref0 = (en.kinetic + en.elastic) * c.d; // J/m -> J (thickness d)
+    }
+    // Energies on the incident side as Hann-weighted time averages of 2 x kinetic
+    // over a window of 6 carrier periods (lambda / cw): for a linear field the
+    // time average of the kinetic energy is half the total whatever the phase (the
+    // instantaneous one swings at 2 omega, to 2x the mean for a standing pattern).
+    // A swing at 2 omega' makes x = 12 omega' / omega cycles in the window, and
+    // the Hann window leaves at most 1 / (pi x (x^2 - 1)) of it: 1.5e-3 at omega'
+    // = omega / 2 (the lattice's dispersion at 1 h is less), 1.8e-4 at omega' =
+    // omega. The window slides over the last n_w steps, from t1 on.
+    const auto n_w = static_cast<std::size_t>(std::ceil(6 * lambda / (cw * c.dem.dt())));
+    std::vector<double> hann(n_w), hist_ref(n_w), hist_diff(n_w); // ring buffers
+    double wsum = 0;
+    for (std::size_t i = 0; i < n_w; ++i)
+    {
+      const double s = std::sin(M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(n_w));
+      hann[i] = s * s, wsum += hann[i];
+    }
+    std::size_t recorded = 0;
+    auto record = [&]()
+    {
+      double r = 0, d = 0;
+      reference_energies(r, d);
+      hist_ref[recorded % n_w] = r, hist_diff[recorded % n_w] = d;
+      ++recorded;
+    };
+    auto averaged = [&](const std::vector<double> &hist)
+    {
+      double a = 0; // the oldest entry first
+      for (std::size_t i = 0; i < n_w; ++i)
+        a += hann[i] * hist[(recorded + i) % n_w];
+      return a / wsum;
+    };
+    const bool measure = rdem || rfe;
+    const double t_rec = t1 - static_cast<double>(n_w) * c.dem.dt();
     while (c.dem.time < t1)
+    {
       step_both();
+      if (measure && c.dem.time >= t_rec)
+        record();
+    }
     res.reflected_split = angle_deg == 0.0 ? away_energy() / e0 : -1.0;
     res.reflected_total = side_energy() / e0;
-    if (rdem || rfe)
+    if (measure)
     {
-      // short waves travel slower than cw (lattice and mesh dispersion): go on
-      // until the reference has carried 99 % of the packet off the incident side,
-      // at most to 2.5 t1 (the far faces' echoes need longer)
-      double ref_side = 0, diff = 0;
-      reference_energies(ref_side, diff);
-      while (ref_side > 1e-2 * e0 && c.dem.time < 2.5 * t1)
+      while (recorded < n_w)
+        step_both(), record();
+      // Short waves travel slower than cw (lattice and mesh dispersion): go on
+      // until the reference has carried 99 % of the packet off the incident side
+      // (in the window's average), and then until what comes back has settled
+      // (the window's average grew by < 0.5 % over the last half window, or by <
+      // 1e-7 of the packet), at most to 3 t1 (the far faces' echoes need longer:
+      // the faces are 2.5 travel beyond the packet's path, an echo is back after
+      // 5 travel / cw >= 5 t1; the figures are the window's, centred 3 periods
+      // back). The band keeps
+      // sending energy back after the packet has passed: P at 4 h and 29.7 deg
+      // through the plain method (1e9 1/s) read 6.9e-3 when the reference had
+      // left, 1.04e-2 half a window later and settled at 1.11e-2 (2.2 t1).
+      double ref_side = averaged(hist_ref);
+      while (ref_side > 1e-2 * e_ref0 && c.dem.time < 3.0 * t1)
       {
         for (int i = 0; i < 10; ++i)
-          step_both();
-        reference_energies(ref_side, diff);
+          step_both(), record();
+        ref_side = averaged(hist_ref);
       }
-      res.reflected_reference = diff / e0;
-      res.reference_left = ref_side / e0;
+      double diff = averaged(hist_diff);
+      while (c.dem.time < 3.0 * t1)
+      {
+        for (std::size_t i = 0; i < n_w / 2; ++i)
+          step_both(), record();
+        const double before = diff;
+        diff = averaged(hist_diff);
+        if (diff - before <= 5e-3 * diff || diff - before <= 1e-7 * e_ref0)
+          break;
+      }
+      ref_side = averaged(hist_ref);
+      // What the band was sent: the packet less what the reference still holds on
+      // the incident side. A packet near the zone edge is slow: part of it is
+      // still on its way (1 h, normal incidence) and is neither incident nor
+      // reflected. The reflected fraction is of the energy that arrived.
+      const double e_inc = e_ref0 - ref_side;
+      res.incident_fraction = e_inc / e_ref0;
+      res.reflected_reference = e_inc > 1e-3 * e_ref0 ? diff / e_inc : -1.0;
+      res.reference_left = ref_side / e_ref0;
     }
     res.steps = c.dem.step_count;
     return res;

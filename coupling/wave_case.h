@@ -4,8 +4,9 @@
 // E a Gaussian envelope 1.2 lambda wide in Y, kx fitted to the column (the angle
 // follows from its length and lambda: 29.7 deg for 30), p along k (P) or across
 // it (S); DEM elements turned with the material rotation. Started 3 envelope
-// widths from the band on the DEM side (dem_to_fem) or the FE side, run until
-// the envelope centre is as far beyond the band.
+// widths from the band (DEM side: from the absorbing layer's outer edge, if
+// there is one) on the DEM side (dem_to_fem) or the FE side, run until the
+// envelope centre is as far beyond the band.
 //   reflected_total: the energy left on the incident side (2 x kinetic) against
 //                    that side's energy at the start; it includes the FE's own
 //                    dispersive tail, which lags behind (a pure FE column leaves
@@ -13,16 +14,24 @@
 //   reflected_split: normal incidence only, the wave running away from the band,
 //                    from a 1-D split of the row-averaged field into up- and
 //                    down-going waves, (v -+ c du/dy) / 2 (-1 when not computed);
-//   reflected_reference: any incidence and wavelength: 2 x the kinetic energy of
-//                    the coupled velocities minus those of a reference of the
+//   reflected_reference: any incidence and wavelength: the energy of the
+//                    coupled velocities minus those of a reference of the
 //                    incident side's model alone (DEM -> FE: the same lattice
 //                    continued through band and FE; FE -> DEM: the same uniform
 //                    mesh continued through band and DEM), same packet, same
-//                    steps, on the incident side, against that side's energy at
-//                    the start (-1 when not run), taken once the reference has
-//                    carried 99 % of the packet off that side (at most 2.5 x the
-//                    continuum transit time; reference_left says what remained).
-//                    The reference's own dispersion is in both runs and cancels.
+//                    steps, on the incident side (beyond the absorbing layer),
+//                    against the energy the reference carried off that side,
+//                    i.e. sent to the band (-1 when not run, or when that is
+//                    below 1e-3 of the packet). Taken once the reference has
+//                    carried 99 % of the packet off that side and what came
+//                    back has settled (at most at 3 x the continuum transit
+//                    time; reference_left says what remained, incident_fraction
+//                    what was sent). Energies there are 2 x kinetic averaged over
+//                    6 carrier periods (a Hann window), the packet's the
+//                    reference's kinetic + elastic at the start. The reference's
+//                    own dispersion is in both runs and cancels. A DEM -> FE
+//                    packet starts 3 envelope widths beyond the absorbing layer,
+//                    when there is one.
 // h is the FE cell height in the band (d sqrt(3)).
 #pragma once
 
@@ -51,6 +60,8 @@ namespace coupling
     double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
     double fine_damping_width = 0.0;    ///< Handshake::fine_damping_width
     double fine_damping_layer = 0.0;    ///< Handshake::fine_damping_layer
+    double fine_damping_ramp_power = 1.0; ///< Handshake::fine_damping_ramp_power
+    bool fine_damping_rotations = false;  ///< Handshake::fine_damping_rotations
     double constraint_wavelength = 0.0; ///< Handshake::constraint_wavelength
     bool lumped = false;        ///< Handshake::lumped
     std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)
@@ -68,6 +79,9 @@ namespace coupling
     /// the reference's own energy still on the incident side when
     /// reflected_reference was taken (<= 1e-2 unless the packet is too slow)
     double reference_left = -1;
+    /// the share of the packet's energy the reference carried off the incident
+    /// side, i.e. sent to the band (reflected_reference is a fraction of it)
+    double incident_fraction = -1;
     std::size_t steps = 0;
   };
 

@@ -53,12 +53,21 @@ namespace app
                         "dissipative form; 0: the fine damping relaxes the band's DEM velocities "
                         "towards the FE velocity (DESIGN.md 6's plain method: a 1.5 h burst returns "
                         "up to 0.42; docs/coupling.md).");
-      prm.declare_entry("Fine damping layer", num(c.fine_damping_layer), Patterns::Double(0, 8),
+      prm.declare_entry("Fine damping layer", num(c.fine_damping_layer), Patterns::Double(0, 16),
                         "With Fine damping width > 0: an absorbing layer of this many FE cell "
-                        "heights h (0..8; 0 = none) of DEM beyond each band's DEM end, damped by the "
-                        "same filter, the rate ramped linearly from 0 at its outer edge to Fine "
-                        "damping at the band's FE end (docs/coupling.md). Damage must stay Safe "
-                        "distance away from the layer too.");
+                        "heights h (0..16; 0 = none) of DEM beyond each band's DEM end, damped by the "
+                        "same filter, the rate ramped from 0 at its outer edge to Fine damping at "
+                        "the band's FE end (docs/coupling.md). Damage must stay Safe distance away "
+                        "from the layer too.");
+      prm.declare_entry("Fine damping ramp power", num(c.fine_damping_ramp_power), Patterns::Double(1, 8),
+                        "The absorbing ramp's shape, 1..8: the rate rises as t^p, t linear from 0 "
+                        "at the layer's outer edge to 1 at the band's FE end (1: linear, the "
+                        "default; 3 over 16 h takes the 1 h bursts, docs/coupling.md).");
+      prm.declare_entry("Fine damping rotations", c.fine_damping_rotations ? "true" : "false",
+                        Patterns::Bool(),
+                        "With Fine damping width > 0: damp the fine part of the DEM rotations too "
+                        "(the element spin against the spin of the fitted velocities); false by "
+                        "default (it costs a long S wave 2.8e-4 of its energy at the defaults).");
       prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
                         "0 (default): the velocity constraint on every band node; > 0 (0..64): "
                         "band-limited, kept for the band's node profiles with Y wavelengths of at "
@@ -189,6 +198,8 @@ namespace app
       c.fine_damping = prm.get_double("Fine damping");
       c.fine_damping_width = prm.get_double("Fine damping width");
       c.fine_damping_layer = prm.get_double("Fine damping layer");
+      c.fine_damping_ramp_power = prm.get_double("Fine damping ramp power");
+      c.fine_damping_rotations = prm.get_bool("Fine damping rotations");
       c.constraint_wavelength = prm.get_double("Constraint wavelength");
       c.lumped = prm.get("Multiplier solve") == "lumped";
       c.growth_ratio = prm.get_double("FE growth ratio");

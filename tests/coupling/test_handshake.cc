@@ -159,7 +159,8 @@ namespace
   VibrationResult coupled_vibration(bool half_step, int steps, double fine_damping = 0.0,
                                     double amplitude = 0.02,
                                     coupling::WeightShape shape = coupling::WeightShape::linear,
-                                    bool lumped = false, bool filtered = false)
+                                    bool lumped = false, bool filtered = false,
+                                    bool rotations = false)
   {
     test::Column c;
     c.mat.plasticity = false;
@@ -171,6 +172,7 @@ namespace
     c.hs->lumped = lumped;
     if (filtered) // the band-limited constraint (an option) and the filtered damping
       c.hs->constraint_wavelength = 3.0, c.hs->fine_damping_width = 0.6, c.hs->fine_damping_layer = 4.0;
+    c.hs->fine_damping_rotations = rotations;
     VibrationResult r{};
     r.g0 = c.hs->correct_velocities();
     r.r0 = c.hs->residual();
@@ -384,6 +386,60 @@ TEST(Handshake, FilteredHandshakeKeepsItsEnergyAndOnlyDampsIt)
   EXPECT_LT(d.e_end, 0.0);
   // the smooth standing wave (what the mesh carries) is nearly untouched
   EXPECT_GT(d.e_end, -5e-3);
+  // with the rotations' fine part damped too (Handshake::fine_damping_rotations):
+  // still internal (momentum to rounding) and dissipative, a little more taken
+  const VibrationResult r =
+      coupled_vibration(true, 4000, 4e9, 0.02, coupling::WeightShape::linear, false, true, true);
+  std::printf("filtered handshake with the rotations damped: took %.3g, energy at the end %+.3g\n",
+              r.damped, r.e_end);
+  EXPECT_LT(r.worst_r, 1e-10);
+  EXPECT_LT(r.worst_p, 1e-10);
+  EXPECT_GE(r.damped, d.damped);
+  EXPECT_LT(r.e_end, 0.0);
+  EXPECT_GT(r.e_end, -5e-3);
+}
+
+// The filter reproduces linear velocity fields and their spin (degree 2 for the
+// value, degree 3 for the gradient, one-sided at the layer's outer edge and the
+// band's FE end): a uniform shear flow v_x = gamma y with the elements spinning at
+// its rate, -gamma / 2, has no fine part, so the filtered damping (translations
+// and rotations, a 4 h layer, the defaults' rate) leaves it exactly as it was.
+// Measured: the largest change 1.96e-11 of gamma h.
+TEST(Handshake, FilteredDampingLeavesALinearFieldAndItsSpin)
+{
+  test::Column c;
+  c.mat.plasticity = false;
+  const double gamma = 1e4; // 1/s: v_x ~ 1 m/s across the column
+  c.build({}, [&](const dealii::Point<2> &p)
+          {
+            dealii::Tensor<1, 2> v;
+            v[0] = gamma * p[1];
+            return v;
+          },
+          0.0, [](const dealii::Point<2> &) { return 0.0; },
+          [&](const dealii::Point<2> &) { return -0.5 * gamma; });
+  c.hs->fine_damping = 4e9, c.hs->fine_damping_width = 0.6, c.hs->fine_damping_layer = 4.0;
+  c.hs->fine_damping_rotations = true;
+  const std::vector<double> vx = c.dem.e.vx, vy = c.dem.e.vy, om = c.dem.e.omega;
+  c.hs->correct_velocities();
+  const double h = std::sqrt(3.0) * c.d;
+  double worst = 0;
+  for (std::size_t k = 0; k < vx.size(); ++k)
+    worst = std::max({worst, std::abs(c.dem.e.vx[k] - vx[k]), std::abs(c.dem.e.vy[k] - vy[k]),
+                      std::abs(c.dem.e.omega[k] - om[k]) * h});
+  std::printf("linear shear flow through the filtered damping: largest change %.3g of gamma h\n",
+              worst / (gamma * h));
+  // rounding: the velocities reach ~1e2 gamma h at the column's top, and the fit
+  // accepts moment matrices up to a condition number of 1e6 (one-sided stencils at
+  // the filter's edges), so 1e-16 x 1e2 x 1e6 = 1e-8 gamma h at worst; the bound
+  // is 50x the measured 1.96e-11
+  EXPECT_LT(worst, 1e-9 * gamma * h);
+  EXPECT_LT(std::abs(c.hs->damping_work()), 1e-12 * c.dem.kinetic_energy());
+  // and a field that is not linear is damped: the elements' spin alone set off
+  for (std::size_t k = 0; k < vx.size(); ++k)
+    c.dem.e.omega[k] = 0.0;
+  c.hs->correct_velocities();
+  EXPECT_GT(c.hs->damping_work(), 0.0);
 }
 
 // Cosine weights (the other Weight function): before the element-weighted P
