@@ -305,7 +305,10 @@ int main(int argc, char **argv)
           "plot for [i=0:" + std::to_string(series.size() - 1) + "] '" + dat +
               "' index i using 1:2 with linespoints title columnheader(1), 1e-2 with lines dt 2 "
               "lc 'gray' title '1 % gate (>= 4 h)', 1e-3 with lines dt 3 lc 'gray' title '0.1 % "
-              "gate (>= 8 h)'");
+              "gate (>= 8 h)'" +
+              std::string(bursts > 0 ? ", 2e-2 with lines dt 4 lc 'black' title '2 % burst gate "
+                                       "(<= 1.5 h)'"
+                                     : ""));
       std::printf(ok ? "  picture: %s\n" : "  (no picture: gnuplot failed or missing: %s)\n",
                   png.c_str());
     }
