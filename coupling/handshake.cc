@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <map>
 #include <stdexcept>
@@ -506,7 +505,7 @@ namespace coupling
   void Handshake::prepare_filter()
   {
     if (filter_for_ == fine_damping_width && filter_layer_for_ == fine_damping_layer &&
-        filter_power_for_ == fine_damping_ramp_power)
+        filter_power_for_ == fine_damping_ramp_power && (filter_spin_for_ || !fine_damping_rotations))
       return;
     if (!(fine_damping_layer >= 0.0 && fine_damping_layer <= max_fine_damping_layer))
       throw std::invalid_argument("coupling::Handshake: fine_damping_layer must be in [0, " +
@@ -634,7 +633,7 @@ namespace coupling
         return 0;
       };
       std::vector<Eigen::VectorXd> cv, cg;
-      const int used = fit(2, {0}, cv), used_g = fit(3, {1, 2}, cg);
+      const int used = fit(2, {0}, cv), used_g = fine_damping_rotations ? fit(3, {1, 2}, cg) : 0;
       filt_spin_.push_back(used_g >= 1 ? 1 : 0);
       double b[10];
       for (std::size_t q = s0; q < filter_j_.size(); ++q)
@@ -643,6 +642,8 @@ namespace coupling
         const double w0 = filter_w_[q];
         int n = basis(used, rxs[o], rys[o], b);
         filter_w_[q] = w0 * Eigen::Map<const Eigen::VectorXd>(b, n).dot(cv[0]);
+        if (!fine_damping_rotations)
+          continue;
         n = basis(used_g, rxs[o], rys[o], b);
         const Eigen::Map<const Eigen::VectorXd> bg(b, n);
         filter_sx_.push_back(used_g >= 1 ? 0.5 * w0 * bg.dot(cg[1]) / sigma : 0.0); // -dvx/dy / 2
@@ -653,7 +654,7 @@ namespace coupling
     fine_z_.assign(2 * nb, 0.0), filter_y_.assign(2 * nb, 0.0), filt_v_.assign(2 * nb, 0.0);
     filt_f_.clear();
     filter_for_ = fine_damping_width, filter_layer_for_ = fine_damping_layer;
-    filter_power_for_ = fine_damping_ramp_power;
+    filter_power_for_ = fine_damping_ramp_power, filter_spin_for_ = fine_damping_rotations;
   }
 
   template <typename Value>
@@ -898,9 +899,10 @@ namespace coupling
       // -I F r on omega and S^T I F r on v, power -r^T I F r <= 0. S 1 = 0 (the
       // momentum is kept) and S reproduces a rigid rotation (the fit is exact on
       // linear fields: the angular momentum is kept, x S_x + y S_y = 1).
-      // Measured (2026-12-13, wave_test, 4 h layer, 4e9 1/s): a 1 h S burst at
-      // normal incidence returned 0.11 of what reached the band, 54 % of it in
-      // rotation; with this 5.6e-2 (with a 16 h layer and p = 3: 1.7e-2 -> 1.2e-2).
+      // Measured (2026-12-13, wave_test, 4 h layer, 4e9 1/s, read when the
+      // reference had left): a 1 h S burst at normal incidence returned 0.11 of
+      // what reached the band, 54 % of it in rotation; with this 5.6e-2 (with a
+      // 16 h layer and p = 3: 1.7e-2 -> 1.2e-2; 2.17e-2 read settled).
       if (fine_damping_rotations)
         for (std::size_t i = 0; i < nb; ++i)
         {

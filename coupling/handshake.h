@@ -114,8 +114,9 @@ namespace coupling
     /// The ramp's power p >= 1 (1, linear, the default). A graded absorber: a
     /// damping that rises steeply sends back the slow waves near the lattice's
     /// zone edge (1 h), which need a long layer with a gentle onset (p = 3 over
-    /// 16 h: a 1 h S burst at normal incidence returns 1.2e-2 of what reached the
-    /// band, against 0.11 with 4 h and p = 1).
+    /// 16 h with the rotations damped, parameters/wave_burst.prm: the 1 h bursts
+    /// return <= 3.9e-3 of what reached the band but S at normal incidence,
+    /// 2.17e-2; with 4 h and p = 1 up to 0.12).
     double fine_damping_ramp_power = 1.0;
     /// With the filtered fine damping: damp the rotations' fine part too, the
     /// element's spin omega against the fit's (half the curl of the fitted
@@ -290,6 +291,7 @@ namespace coupling
     void solve_multipliers(const Eigen::VectorXd &minus_g, Eigen::VectorXd &lam) const;
     /// the Gaussian filter of the fine damping, built for fine_damping_width
     double filter_for_ = -1.0, filter_layer_for_ = -1.0, filter_power_for_ = -1.0;
+    bool filter_spin_for_ = false; ///< the spin weights are built (only when asked for)
     /// the filtered elements (the band's first, in band_ order, then the layer's):
     /// DEM index, the rate's ramp (0..1)
     std::vector<std::size_t> filt_k_;
@@ -298,7 +300,8 @@ namespace coupling
     std::vector<double> filter_w_;
     /// the fit's spin at each filtered element, spin_i = sum_q (filter_sy_ v_y -
     /// filter_sx_ v_x): half its curl, the gradient weights / 2 (0 where the fit
-    /// fell below degree 1, filt_spin_[i] = false there)
+    /// fell below degree 1, filt_spin_[i] = false there; built with
+    /// fine_damping_rotations only)
     std::vector<double> filter_sx_, filter_sy_;
     std::vector<char> filt_spin_;
     /// scratch, x and y interleaved: the velocities, f m (I - G) v, (I - G)^T of it

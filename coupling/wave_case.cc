@@ -397,10 +397,10 @@ namespace coupling
       // 1e-7 of the packet), at most to 3 t1 (the far faces' echoes need longer:
       // the faces are 2.5 travel beyond the packet's path, an echo is back after
       // 5 travel / cw >= 5 t1; the figures are the window's, centred 3 periods
-      // back). The band keeps
-      // sending energy back after the packet has passed: P at 4 h and 29.7 deg
-      // through the plain method (1e9 1/s) read 6.9e-3 when the reference had
-      // left, 1.04e-2 half a window later and settled at 1.11e-2 (2.2 t1).
+      // back). The band keeps sending energy back after the packet has passed: P
+      // at 4 h and 29.7 deg through the plain method (1e9 1/s) read 6.9e-3 when the
+      // reference had left, 1.04e-2 half a window later and settled at 1.12e-2
+      // (2.2 t1).
       double ref_side = averaged(hist_ref);
       while (ref_side > 1e-2 * e_ref0 && c.dem.time < 3.0 * t1)
       {
