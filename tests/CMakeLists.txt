@@ -128,6 +128,16 @@ add_test(NAME coupled_slide_default_scene_no_warning
     "-DARGS=--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0,4e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
     "-DEXPECT_JSON=\"dem_layer_too_thin\": false;\"stable\": true"
     -P ${SCENE}/run_app_check.cmake)
+# the graded absorber's options (Fine damping ramp power, Fine damping rotations;
+# parameters/wave_burst.prm) in the coupled scene: a 2 h layer (6.9 um of the
+# small scene's 8 um DEM layers) rising as t^3 with the rotations damped runs
+# stable, records the options and closes its energy balance (< 1 % of the work;
+# measured 0.18 %, the default small run 0.20 %)
+add_test(NAME coupled_slide_graded_absorber
+  COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_graded
+    "-DARGS=${COUPLED_SMALL};--set;Coupling/Fine damping layer=2;--set;Coupling/Fine damping ramp power=3;--set;Coupling/Fine damping rotations=true;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_graded;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
+    "-DEXPECT_JSON=\"stable\": true;\"fine_damping_ramp_power\": 3;\"fine_damping_rotations\": true;\"fine_damping_layer_h\": 2;\"energy_balance_error\": (-?0[.]00[0-9]|-?[0-9.]+e-0[5-9])"
+    -P ${SCENE}/run_app_check.cmake)
 # the instability detector (issues 6, 7): a time step of 2x the bound (0.628 d/c_p)
 # stops the run naming the time step
 add_test(NAME coupled_slide_unstable_time_step
