@@ -228,13 +228,12 @@ TEST(HandshakeWaves, NarrowBandPacketsNormalAndObliqueIncidence)
 
 // The high-frequency burst: a DEM packet of lambda <= 1.5 h (2.6 d),
 // which the mesh cannot carry, must return < 2 % of its energy into the DEM.
-// KNOWN GAP: it returns far more. Measured (normal incidence, reference
-// measure at 2.5 transit times, band of 4 cells): S at 1.5 h 0.90 undamped,
-// 0.15 at 1e9 1/s; P at 1.5 h 5.0e-2, 1.7e-2. The kinetic-energy measure is
-// itself uncertain this close to the lattice's cut-off (slow packets: the
-// reference still holds 2-13 % of them; near 1 h the kinetic share of the
-// energy is no longer one half). Printed, and asserted only as a regression
-// bound on the damped S case (it must not get worse than measured).
+// KNOWN GAP of the plain method (the scenes' defaults take it:
+// FilteredHandshakeTakesTheBurstAndSparesLongWaves). Measured (normal incidence,
+// band of 4 cells, the settled reference measure of 2026-12-13): S at 1.5 h 0.99
+// undamped, 0.165 at 1e9 1/s; P at 1.5 h 2.9e-2 at 1e9 (the older single reading
+// at 2.5 transit times: S 0.90 / 0.15, P 1.7e-2). Printed, and asserted only as
+// a regression bound on the damped S case (it must not get worse than measured).
 TEST(HandshakeWaves, HighFrequencyBurstKnownGap)
 {
   const coupling::WaveResult s0 = packet(Wave::S, true, 1.5, 0.0, 0.0);
@@ -246,7 +245,7 @@ TEST(HandshakeWaves, HighFrequencyBurstKnownGap)
               s9.reference_left, p9.reference_left);
   // the damping takes most of what the band sends back
   EXPECT_LT(s9.reflected_reference, 0.5 * s0.reflected_reference);
-  EXPECT_LT(s9.reflected_reference, 0.2); // measured 0.15
+  EXPECT_LT(s9.reflected_reference, 0.2); // measured 0.165
   if (std::getenv("FDC_KNOWN_GAPS"))
   {
     EXPECT_LT(s9.reflected_reference, 2e-2);
