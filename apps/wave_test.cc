@@ -215,7 +215,7 @@ int main(int argc, char **argv)
             // wavelength), else the 1-D split (FE -> DEM, normal), else the total left
             // (the reference's fraction is of the energy that reached the band; when
             // almost none did, < 1e-3 of the packet, there is no figure: nan)
-            const bool ran = r.incident_fraction >= 0, refm = r.reflected_reference >= 0,
+            const bool ran = r.reference_left >= 0, refm = r.reflected_reference >= 0,
                        split = r.reflected_split >= 0;
             const double refl = ran ? (refm ? r.reflected_reference : std::nan(""))
                                     : (split ? r.reflected_split : r.reflected_total);
