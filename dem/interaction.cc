@@ -299,8 +299,7 @@ namespace dem
     const int a = p.i[k], b = p.j[k];
     const double nx = p.nx[k], ny = p.ny[k];
     double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k], tf = p.tau_f[k];
-    const bool mapped =
-        map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0;
+    const bool mapped = mapped_[a] | mapped_[b];
     double dwa = 0.0, dwb = 0.0;
     if (mapped)
     {

@@ -180,6 +180,7 @@ namespace dem
     for (Vec *v : {&jr_, &p_trial_, &u_trial_, &p_map_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
+    mapped_.assign(n, 0);
     update_topology();
     if (prm.interaction.contacts)
     {
@@ -587,8 +588,16 @@ namespace dem
       metric_inverse(k);
     if (metric_ok_[k] != 1)
       return false;
+    // a full hexagon (six slots) with the loops unrolled: the same operations in the
+    // same order, so bit for bit; c and the lengths stay in registers (callgrind, see
+    // tests/bench/RESULTS.md)
+    return metric_n_[k] == 6 ? metric_fit<6>(k, lnj) : metric_fit<0>(k, lnj);
+  }
+
+  template <std::size_t N> bool System::metric_fit(std::size_t k, double &lnj)
+  {
     const MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
-    const std::size_t nb = metric_n_[k];
+    const std::size_t nb = N != 0 ? N : metric_n_[k];
     // C = sum psi_j r_j^2
     double r2s[32];
     double c[3] = {0, 0, 0};
@@ -1096,6 +1105,7 @@ namespace dem
       e.eps_p[k] = ep;
       map_a_[k] = a;
       map_b_[k] = b;
+      mapped_[k] = a != 0.0 || b != 1.0;
       lat_trace_[k] = a * lat_f_[k] + b * lat_tr_[k]; // the map acts on the lattice sides too
       if (a != 0.0 || b != 1.0)
       {
@@ -1238,6 +1248,7 @@ namespace dem
     std::copy_n(e.p_side.begin(), n, p_map_.begin());
     std::fill_n(map_a_.begin(), n, 0.0);
     std::fill_n(map_b_.begin(), n, 1.0);
+    mapped_.assign(n, 0); // (sized here too: a restored checkpoint does not archive it)
     constexpr std::size_t chunk = 256;
     double pxx[chunk], pyy[chunk], pxy[chunk], seq[chunk], fast[chunk];
     for (std::size_t k0 = 0; k0 < n; k0 += chunk)
@@ -1428,7 +1439,7 @@ namespace dem
         // most pairs in most steps have the identity map at both ends: their sides stay
         // as they are, with no plastic work (correct_side would add +0 to the
         // non-negative w), and only the force is left
-        if (!(map_a_[a] != 0.0 || map_b_[a] != 1.0 || map_a_[b] != 0.0 || map_b_[b] != 1.0))
+        if (!(mapped_[a] | mapped_[b]))
         {
           kind[o] = 1;
           continue;

@@ -208,6 +208,8 @@ namespace dem
     void kinematics_pass();
     void volume_closure_pass();
     bool metric_ln_j(std::size_t k, double &lnj);
+    /// metric_ln_j for N slots (0: metric_n_[k])
+    template <std::size_t N> bool metric_fit(std::size_t k, double &lnj);
     void metric_inverse(std::size_t k);
     double trial_trace_change(std::size_t k, double *cd = nullptr) const;
     void reset_side_weights(std::size_t k, bool book);
@@ -328,6 +330,9 @@ namespace dem
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, dpu_, map_a_, map_b_, jr_; // dpu_: this step's change of p_uni
+    /// this step's map of element k is not the identity (map_a_ != 0 or map_b_ != 1;
+    /// set by return_pass, read by the correction: two byte loads a pair, not four doubles)
+    std::vector<std::uint8_t> mapped_;
     Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
