@@ -17,9 +17,10 @@ namespace coupling
     WeightShape shape = WeightShape::linear;
     // The handshake's defaults are the filtered handshake (2026-12-13; the
     // Handshake class keeps DESIGN.md 6's plain method as its own defaults): the
-    // nodal constraint with the damping below; every wave gate holds at d = 1 um
-    // (1.5 h bursts <= 1.25e-2 at 0-45 deg, 4 h <= 3.0e-3, a long pulse loses
-    // <= 5.9e-4; HandshakeWaves.FilteredHandshakeTakesTheBurstAndSparesLongWaves,
+    // nodal constraint with the damping below; the gates at 4 h and more
+    // hold at d = 1 um (the settled measure: 1.5 h bursts <= 1.41e-2 at 0-40 deg,
+    // 4 h <= 3.6e-3 at 0-30 deg, a long pulse loses <= 5.9e-4; not met: 1 h bursts,
+    // S 0.12 at 0 deg, and P at 4 h and 44 deg, 1.58e-2; HandshakeWaves.FilteredHandshakeTakesTheBurstAndSparesLongWaves,
     // docs/coupling.md). The plain method (rate 1e9, width 0, layer 0) returned
     // 0.15-0.42 of a burst.
     /// Handshake::fine_damping, 1/s at the band's FE end (4e9 at d = 1 um; the

@@ -356,14 +356,15 @@ TEST(HandshakeWaves, BaselinePureFe)
 // "High-frequency burst"): the nodal constraint, the fine damping against the DEM
 // velocities' own degree-2 Gaussian fit (sigma 0.6 h, dissipative form) and an
 // absorbing layer of 4 h of DEM beyond the band, at 4e9 1/s (d = 1 um). Measured
-// (wave_test, 4 cells, DEM -> FE, 0-45 deg, the settled measure of 2026-12-13):
+// (wave_test, 4 cells, DEM -> FE, 0-40 deg, the settled measure of 2026-12-13):
 // the 1.5 h burst returns <= 1.41e-2 (S at 26 deg; P <= 2.2e-3), the 4 h packets
-// <= 3.6e-3; a long pulse loses P 2.0e-4, S 5.9e-4. The burst's reflection is
+// <= 3.6e-3 at 0-30 deg (5.5e-3 at 35 deg; P at 43.9 deg 1.58e-2, beyond the
+// issue's angles, 6.6e-3 through 8 cells); a long pulse loses P 2.0e-4, S 5.9e-4. The burst's reflection is
 // measured beyond the layer (what the layer takes from the slow part of a packet
 // still in it is damped, not sent back: wave_case.cc). Not met at 1 h (S 0.12 at
 // normal incidence): GradedAbsorberTakesTheZoneEdgeBurst. With the band-limited
-// constraint (3 h) on top, the option: the bursts <= 9.2e-3 (S, 19 deg; the
-// earlier measure).
+// constraint (3 h) on top, the option: the 1.5 h bursts <= 1.03e-2 (S, 19 deg; the
+// settled measure, session 10), the 1 h ones as without it.
 TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
 {
   auto run = [&](Wave w, double lh, double ang, bool dem_to_fem = true)
