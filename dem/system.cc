@@ -173,7 +173,7 @@ namespace dem
     }
 
     const std::size_t n = e.size(), np = p.size();
-    for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
+    for (Vec *v : {&dr_, &du_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
     acc_b_.assign(n, LeastSquaresSums{});
@@ -227,7 +227,7 @@ namespace dem
     active_.assign(np, 0);
     for (Vec *v : {&cgxx_, &cgxy_, &cgyy_})
       v->assign(n, 0.0);
-    for (Vec *v : {&dr_, &du_, &de0_, &dg0_, &inv_den_, &mid_})
+    for (Vec *v : {&dr_, &du_})
       v->resize(np, 0.0);
     n_contact_pairs_ = 0;
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
@@ -318,6 +318,20 @@ namespace dem
       dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
     }
 
+    /// The midpoint arms of a pair and the split's denominator, from the arms q0a, q0b
+    /// and this step's length change dr. pair_geometry, its atan2 path and split_pairs
+    /// each compute them (the same operations, so the same bits; no contraction in
+    /// dem/): until 2026-12-13 they went through two pair arrays, and de0 and dg0
+    /// through two more, written by the kinematics and read by the split (8 streams
+    /// of the pairs a step)
+    inline void midpoint_arms(double two_g, double dr, double q0a, double q0b, double &qa,
+                              double &qb, double &qsum, double &inv_den)
+    {
+      const double mid = 1.0 + 0.5 * dr / (q0a + q0b);
+      qa = q0a * mid, qb = q0b * mid, qsum = qa + qb;
+      inv_den = 1.0 / (two_g * qsum);
+    }
+
     /// Inputs and outputs of pair_geometry: per-pair arrays from the chunk's first pair
     /// (x, y, dtheta by element)
     struct PairGeometryArrays
@@ -328,7 +342,7 @@ namespace dem
       const double *q_ij, *q_ji, *s_ij, *s_ji, *t_ij, *t_ji;
       double *r;                 // in: last distance, out: current distance
       double *nx_old, *ny_old;   // out: the normals of the last step (for atan2)
-      double *rx, *ry, *dr, *du, *mid, *inv_den, *de0, *dg0, *eps;
+      double *rx, *ry, *dr, *du, *eps;
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
 
@@ -349,8 +363,7 @@ namespace dem
       double *__restrict r = a.r, *__restrict nx = a.nx, *__restrict ny = a.ny;
       double *__restrict nxo = a.nx_old, *__restrict nyo = a.ny_old;
       double *__restrict rxo = a.rx, *__restrict ryo = a.ry, *__restrict dro = a.dr;
-      double *__restrict duo = a.du, *__restrict mido = a.mid, *__restrict ido = a.inv_den;
-      double *__restrict de0 = a.de0, *__restrict dg0 = a.dg0, *__restrict epso = a.eps;
+      double *__restrict duo = a.du, *__restrict epso = a.eps;
       double *__restrict s1o = a.s1, *__restrict t1o = a.t1, *__restrict s2o = a.s2,
                          *__restrict t2o = a.t2;
       // half periods (infinite where not periodic: the image shift is then 0)
@@ -382,25 +395,20 @@ namespace dem
         // ln(r/r0) to third order, so a closed cycle of r leaves no strain (with
         // dr / r_old each cycle of amplitude eps ratchets the strain by ~eps^2)
         const double dr = rn - r[k];
-        const double mid = 1.0 + 0.5 * dr / (qij[k] + qji[k]);
-        const double qa = qij[k] * mid, qb = qji[k] * mid, qsum = qa + qb;
+        double qa, qb, qsum, inv_den;
+        midpoint_arms(two_g, dr, qij[k], qji[k], qa, qb, qsum, inv_den);
         const double du = qsum * dphi - (qa * dth[ea] + qb * dth[eb]);
         rxo[k] = rx, ryo[k] = ry, dro[k] = dr, duo[k] = du;
         nxo[k] = nx0, nyo[k] = ny0;
         nx[k] = nxn, ny[k] = nyn, r[k] = rn;
         // the split without the D terms (the D terms are added in split_pass)
         epso[k] = two_g * dr / qsum;
-        const double inv_den = 1.0 / (two_g * qsum);
-        ido[k] = inv_den;
-        mido[k] = mid;
-        const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
-        const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
-        double dg_a, dg_b; // (dg_b is used only by the trace closure)
-        shear_split(two_g, du, qa, qb, ta, tb, inv_den, dg_a, dg_b);
-        de0[k] = de_a;
-        dg0[k] = dg_a;
         if constexpr (trace_closure)
         {
+          const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
+          const double de_a = (two_g * dr + qb * (sb - sa)) * inv_den;
+          double dg_a, dg_b;
+          shear_split(two_g, du, qa, qb, ta, tb, inv_den, dg_a, dg_b);
           // the closed form for the j side (same denominator: no division by q_ji)
           const double de_b = (two_g * dr + qa * (sa - sb)) * inv_den;
           s1o[k] = sa + two_g * de_a, s2o[k] = sb + two_g * de_b;
@@ -453,10 +461,6 @@ namespace dem
                                  ryc,
                                  dr_.data() + k0,
                                  du_.data() + k0,
-                                 mid_.data() + k0,
-                                 inv_den_.data() + k0,
-                                 de0_.data() + k0,
-                                 dg0_.data() + k0,
                                  epsc,
                                  s1c,
                                  t1c,
@@ -476,13 +480,12 @@ namespace dem
           if (series_turn(s, c))
             continue;
           const int a = p.i[k], b = p.j[k];
-          const double mid = mid_[k];
-          const double qa = p.q_ij[k] * mid, qb = p.q_ji[k] * mid, qsum = qa + qb;
+          double qa, qb, qsum, inv_den;
+          midpoint_arms(two_g, dr_[k], p.q_ij[k], p.q_ji[k], qa, qb, qsum, inv_den);
           du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
           const double ta = p.t_ij[k], tb = p.t_ji[k];
           double dg_a, dg_b;
-          shear_split(two_g, du_[k], qa, qb, ta, tb, inv_den_[k], dg_a, dg_b);
-          dg0_[k] = dg_a;
+          shear_split(two_g, du_[k], qa, qb, ta, tb, inv_den, dg_a, dg_b);
           if (trace_closure)
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
         }
@@ -887,7 +890,7 @@ namespace dem
     {
       const std::uint8_t *stage;
       const std::int32_t *i, *j;
-      const double *mid, *inv_den, *dr, *du, *de0, *dg0, *beta_a, *beta_b, *dsm, *dpu;
+      const double *dr, *du, *beta_a, *beta_b, *dsm, *dpu;
       double *dvb_a, *dvb_b; // read, then zeroed (volume_closure_pass)
       double *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji; // updated on lattice pairs only
     };
@@ -899,8 +902,7 @@ namespace dem
     {
       const std::uint8_t *__restrict stage = a.stage;
       const std::int32_t *__restrict pi = a.i, *__restrict pj = a.j;
-      const double *__restrict midv = a.mid, *__restrict idv = a.inv_den, *__restrict drv = a.dr;
-      const double *__restrict duv = a.du, *__restrict de0 = a.de0, *__restrict dg0 = a.dg0;
+      const double *__restrict drv = a.dr, *__restrict duv = a.du;
       const double *__restrict ba = a.beta_a, *__restrict bb = a.beta_b, *__restrict dsm = a.dsm;
       const double *__restrict dpu = a.dpu;
       double *__restrict dva = a.dvb_a, *__restrict dvb = a.dvb_b;
@@ -912,18 +914,19 @@ namespace dem
       {
         const bool lattice = stage[k] == static_cast<std::uint8_t>(PairStage::linked);
         const double q0a = qij[k], q0b = qji[k];
-        const double mid = midv[k];
-        const double qa = q0a * mid, qb = q0b * mid; // midpoint arms, as in kinematics_pass
-        const double inv_den = idv[k];
         const double dr = drv[k], du = duv[k];
+        double qa, qb, qsum, inv_den; // midpoint arms, as in kinematics_pass
+        midpoint_arms(two_g, dr, q0a, q0b, qa, qb, qsum, inv_den);
         // the D terms: beta P, the uniform part U and P dbeta (split and metric closures)
         const double da = D * dsm[pi[k]] * ba[k] + dpu[pi[k]] + dva[k];
         const double db = D * dsm[pj[k]] * bb[k] + dpu[pj[k]] + dvb[k];
         const double sa = sij[k], sb = sji[k], ta = tij[k], tb = tji[k];
-        const double de_a = de0[k] + qb * (db - da) * inv_den;
+        // the split without the D terms, as pair_geometry had it, then the D terms
+        const double de0 = (two_g * dr + qb * (sb - sa)) * inv_den;
+        const double de_a = de0 + qb * (db - da) * inv_den;
         const double de_b = (two_g * dr + qa * (sa - sb + da - db)) * inv_den;
-        const double dg_a = dg0[k];
-        const double dg_b = (two_g * du + qa * (ta - tb)) * inv_den;
+        double dg_a, dg_b;
+        shear_split(two_g, du, qa, qb, ta, tb, inv_den, dg_a, dg_b);
         // the increments times 1 on lattice pairs (exact) and 0 on the others: their
         // values stay (the increments are finite there; at most a zero's sign changes).
         // GCC 12 vectorizes this form, not the select of new and old values
@@ -945,9 +948,8 @@ namespace dem
     for (std::size_t k = 0; k < n; ++k)
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
     const std::size_t np = p.size();
-    const SplitArrays arrays{p.stage.data(),  p.i.data(),     p.j.data(),     mid_.data(),
-                             inv_den_.data(), dr_.data(),     du_.data(),     de0_.data(),
-                             dg0_.data(),     beta_a_.data(), beta_b_.data(), dsm_.data(),     dpu_.data(),
+    const SplitArrays arrays{p.stage.data(),  p.i.data(),     p.j.data(),     dr_.data(),
+                             du_.data(),      beta_a_.data(), beta_b_.data(), dsm_.data(),     dpu_.data(),
                              dvb_a_.data(),   dvb_b_.data(),
                              p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
                              p.q_ij.data(),   p.q_ji.data()};

@@ -298,7 +298,7 @@ namespace dem
     double dt_ = 0.0;
 
     // scratch per pair
-    Vec dr_, du_, de0_, dg0_, inv_den_, mid_;
+    Vec dr_, du_; // this step's length change and shear displacement of each pair
     // scratch per element
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
