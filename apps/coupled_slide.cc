@@ -702,7 +702,9 @@ int main(int argc, char **argv)
     // how deep damage reached below (above) each surface's extreme valley: what the
     // DEM layer must hold (negative: only inside the asperities; none: -1)
     // and the smallest model this scene needs (issue 7): the deepest damage below
-    // the valleys plus Coupling/Safe distance, in whole DEM rows
+    // the valleys plus Coupling/Safe distance plus the absorbing layer (Coupling/Fine
+    // damping layer, from whose outer edge the margins count; until 2026-12-13 it
+    // was left out, and a layer as recommended warned), in whole DEM rows
     const double row = dem_prm.element_size * std::sqrt(3.0) / 2.0;
     double recommended = 0, deepest = 0;
     for (bool lo : {true, false})
@@ -717,8 +719,10 @@ int main(int argc, char **argv)
         deepest = std::max(deepest, v);
     }
     {
-      const double rec =
-          std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size) / row) * row;
+      const double rec = std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size +
+                                    sp.coupling.absorbing_layer(dem_prm.element_size)) /
+                                   row) *
+                         row;
       j.num("deepest_damage_m", deepest).num("recommended_dem_layer_m", rec);
       recommended = rec;
       std::printf("  damage reached %.3g um below (above) the valleys: recommended Coupling/DEM "

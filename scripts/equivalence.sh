@@ -18,6 +18,7 @@ press() { # tag [--set ...]
     --set "Loading/Top boundary=pressure" --set "DEM/Mass damping=1e7" --set "DEM/Damping ratio=0.3" \
     --set "Cold welding/Enable=false" --set "Fracture/Enable=false" --set "Output/Picture=false" \
     --set "Output/Snapshots=0" --set "Output/Directory=$out/$tag" "$@" \
+    --set "Scene/Height=100e-6" --set "Coupling/Fine damping layer=0" \
     "$here/parameters/slide_quick.prm" > "$out/$tag.log" 2>&1
 }
 layers="0 2e-6 4e-6 8e-6 16e-6 32e-6"

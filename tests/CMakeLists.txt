@@ -97,13 +97,13 @@ fdc_bad_slide(speed "Loading/Sliding speed" "--set;Loading/Sliding speed=-5")
 fdc_bad_slide(distance "Run/Max steps" "--set;Run/Max steps=1000")
 fdc_bad_slide(layer "Coupling/DEM layer thickness" "--set;Coupling/DEM layer thickness=60e-6")
 # the absorbing layer must stay inside the DEM layer (8 h = 27.7 um at d = 2 um > 16 um)
-fdc_bad_slide(absorbing_layer "Coupling/Fine damping layer = 8 h.*must be thinner than Coupling/DEM layer thickness" "--set;Coupling/Fine damping layer=8")
+fdc_bad_slide(absorbing_layer "Coupling/Fine damping layer = 9 h.*must be thinner than Coupling/DEM layer thickness" "--set;Coupling/Fine damping layer=9")
 fdc_bad_slide(odd_length "Scene/Length" "--set;Scene/Length=62e-6")
 fdc_bad_slide(max_cell "Coupling/FE max cell size" "--set;Coupling/FE max cell size=1e-6")
 fdc_bad_slide(stage_band "Output/Stage band" "--set;Output/Stage band=2")
 
 # Issue 6: coupled_slide with Model = coupled (the default of slide_quick.prm)
-set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Coupling/Overlap cells=2;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
+set(COUPLED_SMALL "--set;Scene/Length=60e-6;--set;Scene/Height=60e-6;--set;Coupling/DEM layer thickness=8e-6;--set;Coupling/Fine damping layer=0;--set;Coupling/Overlap cells=2;--set;Run/Sliding distance=1e-6;--set;Output/Output interval=0.1e-6;--set;Output/Snapshots=0,1e-6")
 add_test(NAME coupled_slide_coupled_small_run
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled
     "-DARGS=${COUPLED_SMALL};--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_coupled;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
@@ -116,7 +116,11 @@ add_test(NAME coupled_slide_coupled_deterministic
     -DFILE=timeseries.csv -P ${SCENE}/deterministic_app.cmake)
 # the too-thin-layer warning: fires on a 2 um layer (damage in the asperities is
 # within 4 d of the band), not on the default quick scene (plastic work reached
-# 3.9 um below the valleys in 40 um of pure-DEM sliding, the layer is 16 um)
+# 5.6 um below the valleys in 40 um of coupled sliding; the layer is 30 um, its
+# lowest 13.9 um the 4 h absorbing layer, from whose edge the margin counts).
+# The small scenes (COUPLED_SMALL: 8 um layers) run without the absorbing layer.
+# The recommended layer counts the absorbing layer too: the damage depth + the safe
+# distance (8 um) + 13.9 um >= 20 um (without the absorbing layer it would be < 15 um)
 add_test(NAME coupled_slide_thin_layer_warning
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_thin
     "-DARGS=${COUPLED_SMALL};--set;Coupling/DEM layer thickness=2e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_thin;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
@@ -126,7 +130,7 @@ add_test(NAME coupled_slide_thin_layer_warning
 add_test(NAME coupled_slide_default_scene_no_warning
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default
     "-DARGS=--set;Run/Sliding distance=4e-6;--set;Output/Snapshots=0,4e-6;--set;Output/Picture=false;--set;Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/out_slide_default;${CMAKE_SOURCE_DIR}/parameters/slide_quick.prm"
-    "-DEXPECT_JSON=\"dem_layer_too_thin\": false;\"stable\": true"
+    "-DEXPECT_JSON=\"dem_layer_too_thin\": false;\"stable\": true;\"fine_damping_layer_h\": 4;\"recommended_dem_layer_m\": [2-9][.][0-9]+e-05"
     -P ${SCENE}/run_app_check.cmake)
 # the graded absorber's options (Fine damping ramp power, Fine damping rotations;
 # parameters/wave_burst.prm) in the coupled scene: a 2 h layer (6.9 um of the

@@ -16,6 +16,7 @@ mpirun=$1 app=$2 prm=$3 out=$4
 source "$(dirname "$0")/stop_and_continue.sh"
 rm -rf "$out"; mkdir -p "$out"
 small=(--set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Coupling/DEM layer thickness=8e-6"
+       --set "Coupling/Fine damping layer=0"
        --set "Run/Sliding distance=3e-6" --set "Output/Output interval=0.1e-6"
        --set "Output/Snapshots=0" --set "Output/Picture=false")
 two=("$mpirun" --allow-run-as-root --oversubscribe -np 2)

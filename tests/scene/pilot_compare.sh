@@ -7,6 +7,7 @@ app=$1 prm=$2 out=$3
 rm -rf "$out"
 for p in 10e6 150e6; do
   "$app" --pilot --set "Scene/Length=60e-6" --set "Scene/Height=80e-6" --set "Run/Sliding distance=20e-6" \
+    --set "Coupling/DEM layer thickness=16e-6" --set "Coupling/Fine damping layer=0" \
     --set "Output/Snapshots=0" --set "Loading/Pressure=$p" --set "Output/Picture=false" \
     --set "Output/Directory=$out/p$p" "$prm" > "$out.$p.log" 2>&1 || { cat "$out.$p.log"; exit 1; }
   grep -q "^pilot (pure DEM" "$out.$p.log" || { echo "no pilot report"; cat "$out.$p.log"; exit 1; }
