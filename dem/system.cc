@@ -1119,6 +1119,7 @@ namespace dem
         // sigma_zz correction takes part of it back, so P is re-anchored at its
         // continuum value (lambda / K) sigma_m
         const double p0 = e.p_side[k], u = e.p_uni[k];
+        p_trial_[k] = p0, u_trial_[k] = u; // P and U before the return
         // elements not measured by the least-squares fit of a full neighbourhood
         // (free faces, corners, debris) re-anchor too in plane strain: their
         // measures are not affine under non-affine plastic flow, and keeping P let
@@ -1245,11 +1246,9 @@ namespace dem
                   "element_trials reads ElementAccumulators as doubles");
     const std::size_t n = e.size();
     std::copy_n(lat_tr_.begin(), n, lat_trace_.begin());
-    std::copy_n(e.p_side.begin(), n, p_trial_.begin());
-    std::copy_n(e.p_uni.begin(), n, u_trial_.begin());
-    std::copy_n(e.p_side.begin(), n, p_map_.begin());
-    std::fill_n(map_a_.begin(), n, 0.0);
-    std::fill_n(map_b_.begin(), n, 1.0);
+    // an element whose map is the identity keeps its P and U, and its map_a_, map_b_,
+    // p_trial_, u_trial_ and p_map_ are not read this step (mapped_ says which are;
+    // until 2026-12-13 five passes over the elements set them for all)
     mapped_.assign(n, 0); // (sized here too: a restored checkpoint does not archive it)
     constexpr std::size_t chunk = 256;
     double pxx[chunk], pyy[chunk], pxy[chunk], seq[chunk], fast[chunk];
@@ -1310,6 +1309,8 @@ namespace dem
   double System::correct_side(int el, double nx, double ny, double &sig, double &tau,
                               bool shift) const
   {
+    if (!mapped_[el])
+      return 0.0; // the identity (map_a_, map_b_ not set this step)
     const double a = shift ? map_a_[el] : 0.0, b = map_b_[el];
     if (a == 0.0 && b == 1.0)
       return 0.0;
@@ -1448,8 +1449,15 @@ namespace dem
         }
         const double nx = p.nx[k], ny = p.ny[k];
         double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-        const double spring0 =
-            pair_spring_energy(k, sa, sb, ta, tb, p_trial_[a], p_trial_[b], u_trial_[a], u_trial_[b]);
+        // P and U before the return and P after the map: an end whose map is the
+        // identity kept its own
+        const double pta = mapped_[a] ? p_trial_[a] : e.p_side[a];
+        const double ptb = mapped_[b] ? p_trial_[b] : e.p_side[b];
+        const double uta = mapped_[a] ? u_trial_[a] : e.p_uni[a];
+        const double utb = mapped_[b] ? u_trial_[b] : e.p_uni[b];
+        const double pma = mapped_[a] ? p_map_[a] : e.p_side[a];
+        const double pmb = mapped_[b] ? p_map_[b] : e.p_side[b];
+        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, pta, ptb, uta, utb);
         const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
         p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
         p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
@@ -1486,7 +1494,7 @@ namespace dem
                          // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of
                          // the work; the collision 1.3 % -> 0.57 %)
                          pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            p_trial_[a] - p_map_[a], p_trial_[b] - p_map_[b],
+                                            pta - pma, ptb - pmb,
                                             0.0, 0.0) +
                          aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
         p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
