@@ -333,7 +333,7 @@ namespace dem
     /// this step's map of element k is not the identity (map_a_ != 0 or map_b_ != 1;
     /// set by return_pass, read by the correction: two byte loads a pair, not four doubles)
     std::vector<std::uint8_t> mapped_;
-    Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map
+    Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map (of mapped_ elements only)
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
