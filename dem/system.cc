@@ -233,6 +233,7 @@ namespace dem
     for (Vec *v : {&fab_f_, &rxx_, &rxy_, &ryy_, &gxx_, &gxy_, &gyy_})
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
+    fabric_class_.assign(n, 0);
     metric_ok_.assign(n, 0);
     metric_n_.assign(n, 0);
     fresh_metric_.resize(n, 0);
@@ -288,6 +289,10 @@ namespace dem
           gyy_[el] += sg * w * ryy * il2;
       if (nlinked_[el] == 0)
         fab_f_[el] = rxx_[el] = rxy_[el] = ryy_[el] = gxx_[el] = gxy_[el] = gyy_[el] = 0.0;
+      // what volume_closure_pass asks of these sums every step, in one byte
+      fabric_class_[el] =
+          static_cast<std::uint8_t>((rxx_[el] * ryy_[el] - rxy_[el] * rxy_[el] > 0.0 ? 1 : 0) |
+                                    (isotropic_fabric(gxx_[el], gxy_[el], gyy_[el]) ? 2 : 0));
     }
   }
 
@@ -689,23 +694,24 @@ namespace dem
     for (std::size_t k = 0; k < n; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
-      const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
       const std::uint8_t previous = e.volume_measure[k];
+      const std::uint8_t fabric = fabric_class_[k]; // bit 0: det R > 0, bit 1: G isotropic
       VolumeMeasure measure = VolumeMeasure::pairs;
       double lnj = 0.0;
       // the kinematic form (plane stress) assumes G = I, a full hexagon: an element
       // with a welded seventh pair keeps the pair-based closure there
-      if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && det_r > 0.0)
+      if ((plane_strain ? nlinked_[k] >= 6 : nlinked_[k] == 6) && (fabric & 1))
       {
         // isotropic reference fabric (a full hexagon): the split closure with the
         // metric volume; where the metric fit or its weights fail, or a welded
         // seventh pair makes G anisotropic, the trace closure (plane strain) or the
         // kinematic form (plane stress)
-        if (isotropic_fabric(gxx_[k], gxy_[k], gyy_[k]) && metric_ln_j(k, lnj))
+        if ((fabric & 2) && metric_ln_j(k, lnj))
           measure = VolumeMeasure::split;
         else
         {
           const double det_b = acc_b_[k].bxx * acc_b_[k].byy - acc_b_[k].bxy * acc_b_[k].byx;
+          const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
           lnj = std::log(det_b / det_r);
           measure = VolumeMeasure::least_squares;
         }

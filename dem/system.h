@@ -356,6 +356,9 @@ namespace dem
     std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return
     std::vector<int> nlinked_;
+    /// per element, from its lattice sums (lattice_add): bit 0 det(rxx_ ...) > 0, bit 1
+    /// isotropic_fabric(gxx_ ...); one byte the closure reads instead of six doubles
+    std::vector<std::uint8_t> fabric_class_;
     std::vector<std::uint8_t> fresh_metric_; // metric weights not yet live (book their start)
     // contacts
     ContactSearch search_;

@@ -53,6 +53,7 @@ namespace dem
     ar(dvb_a_), ar(dvb_b_), ar(r_edge_), ar(metric_slots_), ar(metric_n_), ar(metric_ok_);
     ar(elem_pair_start_), ar(elem_pairs_), ar(mixed_pairs_);
     ar(tsxx_), ar(tsyy_), ar(tsxy_), ar(tszz_), ar(nlinked_), ar(fresh_metric_);
+    ar(fabric_class_);
     ar.section("contacts");
     search_.checkpoint(ar);
     ar(n_contact_pairs_), ar(disp_bound_), ar(cgxx_), ar(cgxy_), ar(cgyy_), ar(active_);
