@@ -117,15 +117,20 @@ def zone_picture(out, h5file, d, summary=None, window=None):
     if summary and "overlap_height_m" in summary:
         # coupled: the overlap bands (FE beyond them)
         h = summary["overlap_height_m"]
-        bands = [(summary["lower_band_dem_end_m"] - h, summary["lower_band_dem_end_m"], "FE below"),
-                 (summary["upper_band_dem_end_m"], summary["upper_band_dem_end_m"] + h, "FE above")]
+        lo, up = summary["lower_band_dem_end_m"], summary["upper_band_dem_end_m"]
+        bands = [(lo - h, lo, "overlap band, FE below", 0.12), (up, up + h, "overlap band, FE above", 0.12)]
+        # the absorbing layer beyond each band (Coupling/Fine damping layer, in h = d sqrt(3);
+        # it acts only with the filtered damping: CoupledSlideParameters::absorbing_layer)
+        layer = summary.get("fine_damping_layer_h", 0) * np.sqrt(3.0) * summary.get("element_size_m", 0)
+        if layer > 0 and summary.get("fine_damping_width_h", 0) > 0 and summary.get("fine_damping_per_s", 0) > 0:
+            bands += [(lo, lo + layer, "absorbing layer", 0.05), (up - layer, up, "absorbing layer", 0.05)]
     for ax in axs:
         ax.set_aspect("equal")
         ax.set_ylabel("y (um)")
-        for b0, b1, what in bands:
+        for b0, b1, what, alpha in bands:
             if b1 > ymin and b0 < ymax:
-                ax.axhspan(b0 * 1e6, b1 * 1e6, color="k", alpha=0.12, lw=0)
-                ax.text(x.max() * 1e6, 0.5 * (b0 + b1) * 1e6, " overlap band, " + what,
+                ax.axhspan(b0 * 1e6, b1 * 1e6, color="k", alpha=alpha, lw=0)
+                ax.text(x.max() * 1e6, 0.5 * (b0 + b1) * 1e6, " " + what,
                         fontsize=7, va="center", ha="left")
     axs[2].set_xlabel("x (um)")
     fig.tight_layout()
