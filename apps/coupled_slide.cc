@@ -17,6 +17,7 @@
 //   or by SIGTERM / SIGINT (at the next output row; a second signal stops at
 //   once) with a checkpoint (run again with --restart).
 #include "apps/common/cli.h"
+#include "apps/common/handshake_parameters.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/slide_parameters.h"
 #include "coupling/coupled_slide.h"
@@ -720,7 +721,7 @@ int main(int argc, char **argv)
     }
     {
       const double rec = std::ceil((deepest + sp.coupling.safe_distance * dem_prm.element_size +
-                                    sp.coupling.absorbing_layer(dem_prm.element_size)) /
+                                    sp.coupling.handshake.absorbing_layer(dem_prm.element_size)) /
                                    row) *
                          row;
       j.num("deepest_damage_m", deepest).num("recommended_dem_layer_m", rec);
@@ -742,15 +743,9 @@ int main(int argc, char **argv)
       j.num("dem_layer_thickness_m", sp.coupling.dem_layer)
           .num("overlap_height_m", cs->lower.w->height())
           .text("weight_function",
-                sp.coupling.shape == coupling::WeightShape::linear ? "linear" : "cosine")
-          .num("fine_damping_per_s", sp.coupling.fine_damping)
-          .num("fine_damping_width_h", sp.coupling.fine_damping_width)
-          .num("fine_damping_layer_h", sp.coupling.fine_damping_layer)
-          .num("fine_damping_ramp_power", sp.coupling.fine_damping_ramp_power)
-          .flag("fine_damping_rotations", sp.coupling.fine_damping_rotations)
-          .num("constraint_wavelength_h", sp.coupling.constraint_wavelength)
-          .text("multiplier_solve", sp.coupling.lumped ? "lumped" : "exact")
-          .num("fe_cells", static_cast<double>(cs->fe_cells()))
+                sp.coupling.shape == coupling::WeightShape::linear ? "linear" : "cosine");
+      app::write_handshake_options(j, sp.coupling.handshake);
+      j.num("fe_cells", static_cast<double>(cs->fe_cells()))
           .num("lower_band_dem_end_m", cs->lower.y_dem)
           .num("upper_band_dem_end_m", cs->upper.y_dem)
           .num("lower_damage_margin_m", margin(ml.min()))

@@ -17,6 +17,7 @@
 //
 //   wave_test [--print-parameters[=prm|json]] [--set "Sub/Name=value"]... FILE.prm
 #include "apps/common/cli.h"
+#include "apps/common/handshake_parameters.h"
 #include "apps/common/parameter_helpers.h"
 #include "apps/common/parameters_io.h"
 #include "apps/common/picture.h"
@@ -42,10 +43,7 @@ namespace
     std::vector<coupling::WaveType> waves;
     std::vector<bool> directions; ///< dem_to_fem
     std::vector<double> angles, lambdas;
-    double fine_damping = 0.0, fine_damping_width = 0.0, fine_damping_layer = 0.0, constraint_wavelength = 0.0;
-    double fine_damping_ramp_power = 1.0;
-    bool fine_damping_rotations = false;
-    bool lumped = false;
+    coupling::HandshakeOptions handshake;
     std::size_t band_cells = 4;
     coupling::WeightShape shape = coupling::WeightShape::linear;
   };
@@ -67,38 +65,11 @@ namespace
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
     // the defaults: the filtered handshake, as coupled_slide's (coupling/parameters.h)
-    prm.declare_entry("Fine damping", "4e9", Patterns::Double(0, 1e12),
-                      "Fine-fluctuation damping rate of the handshake in 1/s at the FE end of "
-                      "the band, 0..1e12 (0 = off; 4e9 at d = 1 um, scaled as 1 / d: with the "
-                      "two defaults below every gated case and the burst pass).");
-    prm.declare_entry("Fine damping width", "0.6", Patterns::Double(0, 4),
-                      "> 0 (0..4; default 0.6): the fine damping against a degree-2 Gaussian fit "
-                      "of this width sigma / h of the DEM velocities, in a dissipative form; 0: "
-                      "against the FE velocity at the element (the plain method).");
-    prm.declare_entry("Fine damping layer", "4", Patterns::Double(0, 16),
-                      "With Fine damping width > 0: an absorbing layer of this many h (0..16; "
-                      "default 4; 0 = none) of DEM beyond the band's DEM end, damped alike, the "
-                      "rate ramped from 0 at its outer edge to Fine damping at the band's FE end.");
-    prm.declare_entry("Fine damping ramp power", "1", Patterns::Double(1, 8),
-                      "The ramp's shape, 1..8: the rate rises as t^p, t linear from 0 at the "
-                      "layer's outer edge to 1 at the band's FE end (1, default: linear; 3 over "
-                      "a 16 h layer takes the 1 h bursts: parameters/wave_burst.prm).");
-    prm.declare_entry("Fine damping rotations", "false", Patterns::Bool(),
-                      "With Fine damping width > 0: damp the fine part of the DEM rotations too "
-                      "(the element spin against the fitted velocities' spin); false by default.");
-    prm.declare_entry("Constraint wavelength", "0", Patterns::Double(0, 64),
-                      "0 (default): the velocity constraint on every node; > 0 (0..64): "
-                      "band-limited to node profiles with Y wavelengths of at least this many h "
-                      "(and the end rows' X wavelengths >= 4 h).");
+    app::declare_handshake_options(prm, coupling::filtered_handshake());
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");
     prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
                       "FE weight across the band: linear (default) or cosine.");
-    prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
-                      "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
-                      "factorisation; lumped: the multiplier matrix replaced by its row sums (one "
-                      "diagonal solve, the constraint met only in part; its error: "
-                      "docs/coupling.md).");
   }
 
   WaveList parse_waves(ParameterHandler &prm)
@@ -113,13 +84,7 @@ namespace
       l.angles.push_back(std::stod(a));
     for (const auto &a : dealii::Utilities::split_string_list(prm.get("Wavelengths over h")))
       l.lambdas.push_back(std::stod(a));
-    l.fine_damping = prm.get_double("Fine damping");
-    l.fine_damping_width = prm.get_double("Fine damping width");
-    l.fine_damping_layer = prm.get_double("Fine damping layer");
-    l.fine_damping_ramp_power = prm.get_double("Fine damping ramp power");
-    l.fine_damping_rotations = prm.get_bool("Fine damping rotations");
-    l.constraint_wavelength = prm.get_double("Constraint wavelength");
-    l.lumped = prm.get("Multiplier solve") == "lumped";
+    l.handshake = app::parse_handshake_options(prm);
     l.band_cells = static_cast<std::size_t>(prm.get_integer("Overlap cells"));
     l.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
                                                      : coupling::WeightShape::linear;
@@ -191,13 +156,7 @@ int main(int argc, char **argv)
             wc.wave = w, wc.dem_to_fem = down, wc.lambda_over_h = lh, wc.angle_deg = ang;
             wc.plane_state = dem_prm.plane_state, wc.material = mat;
             wc.element_size = dem_prm.element_size;
-            wc.fine_damping = list.fine_damping;
-            wc.fine_damping_width = list.fine_damping_width;
-            wc.fine_damping_layer = list.fine_damping_layer;
-            wc.fine_damping_ramp_power = list.fine_damping_ramp_power;
-            wc.fine_damping_rotations = list.fine_damping_rotations;
-            wc.constraint_wavelength = list.constraint_wavelength;
-            wc.lumped = list.lumped;
+            wc.handshake = list.handshake;
             wc.band_cells = list.band_cells, wc.shape = list.shape;
             coupling::WaveResult r;
             try
@@ -264,15 +223,9 @@ int main(int argc, char **argv)
     dem::JsonObject j;
     j.text("plane_state",
            dem_prm.plane_state == dem::PlaneState::plane_strain ? "plane strain" : "plane stress")
-        .num("element_size_m", dem_prm.element_size)
-        .num("fine_damping_per_s", list.fine_damping)
-        .num("fine_damping_width_h", list.fine_damping_width)
-        .num("fine_damping_layer_h", list.fine_damping_layer)
-        .num("fine_damping_ramp_power", list.fine_damping_ramp_power)
-        .flag("fine_damping_rotations", list.fine_damping_rotations)
-        .num("constraint_wavelength_h", list.constraint_wavelength)
-        .text("multiplier_solve", list.lumped ? "lumped" : "exact")
-        .num("cases", static_cast<double>(n))
+        .num("element_size_m", dem_prm.element_size);
+    app::write_handshake_options(j, list.handshake);
+    j.num("cases", static_cast<double>(n))
         .num("cases_with_lambda_at_least_4h", static_cast<double>(gated))
         .num("cases_meeting_gates", static_cast<double>(meets))
         .num("worst_reflection_lambda_4h_to_8h", worst4)

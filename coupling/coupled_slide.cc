@@ -39,9 +39,9 @@ namespace coupling
       throw std::invalid_argument("Coupling/Overlap cells must be >= 1");
     // the absorbing layer damps the DEM beyond the band: it must stay inside the
     // DEM layer (below the surface's valleys), or it would damp the contact zone
-    if (cp.absorbing_layer(d) > 0.0 && cp.absorbing_layer(d) >= cp.dem_layer)
+    if (cp.handshake.absorbing_layer(d) > 0.0 && cp.handshake.absorbing_layer(d) >= cp.dem_layer)
       throw std::invalid_argument(
-          "Coupling/Fine damping layer = " + num(cp.fine_damping_layer) + " h (" + num(cp.absorbing_layer(d)) +
+          "Coupling/Fine damping layer = " + num(cp.handshake.fine_damping_layer) + " h (" + num(cp.handshake.absorbing_layer(d)) +
           " m, h = DEM/Element size x sqrt(3)) must be thinner than Coupling/DEM layer thickness = " +
           num(cp.dem_layer) + " m: lower it (0 = none) or raise the layer");
     if (!(cp.growth_ratio >= 1.0))
@@ -151,13 +151,7 @@ namespace coupling
       b->fe->set_weight([ww](const dealii::Point<2> &x) { return ww.fe_weight(x[1]); });
       b->fe->initialize();
       b->hs = std::make_unique<Handshake>(*b->fe, s, *b->w, static_cast<int>(b->pad_group));
-      b->hs->fine_damping = cp.fine_damping;
-      b->hs->fine_damping_width = cp.fine_damping_width;
-      b->hs->fine_damping_layer = cp.fine_damping_layer;
-      b->hs->fine_damping_ramp_power = cp.fine_damping_ramp_power;
-      b->hs->fine_damping_rotations = cp.fine_damping_rotations;
-      b->hs->constraint_wavelength = cp.constraint_wavelength;
-      b->hs->lumped = cp.lumped;
+      b->hs->set_options(cp.handshake);
     }
     // the FE entries the observers read: the base's x, the top's y, each at its
     // leftmost node (the choice does not depend on the partition); the rank
@@ -232,7 +226,7 @@ namespace coupling
         os << "y = " << y * 1e6 << " um, in the " << (b == &lower ? "lower" : "upper")
            << " body's band [" << std::min(b->y_fe, b->y_dem) * 1e6 << ", "
            << std::max(b->y_fe, b->y_dem) * 1e6 << "] um or its pads; Coupling/Fine damping = "
-           << cp_.fine_damping << " 1/s";
+           << cp_.handshake.fine_damping << " 1/s";
         return os.str();
       }
     }
@@ -286,7 +280,7 @@ namespace coupling
     const double yb = lower_body ? lower.y_dem : upper.y_dem;
     // from the outer edge of the absorbing layer, if there is one (its DEM is
     // damped: Handshake::fine_damping_layer)
-    const double layer = cp_.absorbing_layer(run_->sys.prm.element_size);
+    const double layer = cp_.handshake.absorbing_layer(run_->sys.prm.element_size);
     auto m = [&](double y)
     {
       if (std::abs(y) > 1e299)
@@ -320,7 +314,7 @@ namespace coupling
         if (v < cp_.safe_distance * d)
         {
           os << sep << what << " within " << v / d << " d of the " << body << " overlap band"
-             << (cp_.absorbing_layer(d) > 0.0 ? "'s absorbing layer" : "");
+             << (cp_.handshake.absorbing_layer(d) > 0.0 ? "'s absorbing layer" : "");
           sep = "; ";
         }
       };

@@ -42,6 +42,7 @@
 // arithmetic is the same, so a serial run is what it was before (bit for bit).
 #pragma once
 
+#include "coupling/handshake_options.h"
 #include "coupling/weights.h"
 #include "dem/system.h"
 #include "fem/block.h"
@@ -63,13 +64,15 @@ namespace coupling
   std::size_t apply_dem_weights(dem::System &s, const OverlapWeights &w, double row,
                                 std::vector<std::size_t> *pads = nullptr);
 
-  class Handshake
+  class Handshake : public HandshakeOptions
   {
   public:
     /// Both models set up (weights applied, fe.initialize() and s.setup() done).
     /// pad_group: the DEM group of the pads (apply_dem_weights), a kinematic group
     /// whose members step() moves with the FE displacement and rotation; -1: none.
     Handshake(fem::Block &fe, dem::System &s, const OverlapWeights &w, int pad_group = -1);
+    /// All the options at once (before the first step).
+    void set_options(const HandshakeOptions &o) { static_cast<HandshakeOptions &>(*this) = o; }
 
     /// Corrects both velocity fields (after both have stepped) so that the
     /// constraint holds for the velocities the next drift will use,
@@ -79,63 +82,6 @@ namespace coupling
     /// Half-step (default, RATTLE-like: the constraint forces do no work over
     /// a drift) or full-step velocities.
     bool at_half_step = true;
-    /// The lumped variant (an option; the exact solve is the default): the
-    /// multiplier matrix A replaced by the diagonal of its row sums (A has no
-    /// negative entry, so they are positive and diag(A 1) - A is positive
-    /// semi-definite). One diagonal solve a step: the constraint is met only in
-    /// part, the rest carried to the next step; momentum is still conserved
-    /// exactly (equal column sums of B and C). Its error is measured in
-    /// Handshake.LumpedMultipliersHaveAMeasuredError (docs/coupling.md).
-    /// Applies to correct_velocities; constraint_forces always solves exactly.
-    bool lumped = false;
-    /// Fine-fluctuation damping (DESIGN.md 6), rate in 1/s at the FE end of the
-    /// band, ramped by the FE weight: the fine part of the DEM band velocities
-    /// decays as exp(-rate w dt) before the constraint. 0: off.
-    double fine_damping = 0.0;
-    /// What the fine part is measured against (2026-12-13, an option): 0 (default):
-    /// the FE velocity at the element (the DEM relaxes towards it, the momentum it
-    /// loses goes to the cell's FE nodes); > 0: the width sigma / h of a Gaussian
-    /// moving least-squares fit (degree 2, mass-weighted, over the band's elements
-    /// and those of the absorbing layer below) of the DEM velocities themselves,
-    /// damped in the dissipative form -(I - G)^T M F (I - G) v (at sigma = 0.6 h a
-    /// 1.5 h burst is 82 % fine, a 4 h wave 7 %, a 9 h wave 0.4 %). With
-    /// the band-limited constraint below the FE interpolation is no longer the DEM's
-    /// coarse motion, so the two options belong together (docs/coupling.md,
-    /// "High-frequency burst").
-    double fine_damping_width = 0.0;
-    /// With the filtered fine damping (fine_damping_width > 0): an absorbing layer
-    /// of this many h of DEM beyond the band's DEM end (0 .. max_fine_damping_layer,
-    /// 0 = none, the default) where the same filtered damping acts on the full DEM,
-    /// the rate ramped from 0 at the layer's outer edge to fine_damping at the
-    /// band's FE end as t^fine_damping_ramp_power, t linear in y (docs/coupling.md,
-    /// "High-frequency burst").
-    double fine_damping_layer = 0.0;
-    static constexpr double max_fine_damping_layer = 16.0;
-    /// The ramp's power p >= 1 (1, linear, the default). A graded absorber: a
-    /// damping that rises steeply sends back the slow waves near the lattice's
-    /// zone edge (1 h), which need a long layer with a gentle onset (p = 3 over
-    /// 16 h with the rotations damped, parameters/wave_burst.prm: the 1 h bursts
-    /// return <= 3.9e-3 of what reached the band but S at normal incidence,
-    /// 2.17e-2; with 4 h and p = 1 up to 0.12).
-    double fine_damping_ramp_power = 1.0;
-    /// With the filtered fine damping: damp the rotations' fine part too, the
-    /// element's spin omega against the fit's (half the curl of the fitted
-    /// velocities, from a degree-3 fit), at the same ramped rate. Off by default.
-    /// The zone-edge S wave carries half its energy in rotation; a long S wave's
-    /// rotation is "fine" by ~(k d)^2 too, so it costs the long S pulse 2.8e-4 of
-    /// its energy at 4e9 1/s over 4 h (docs/coupling.md).
-    bool fine_damping_rotations = false;
-    /// The constraint space (2026-12-13, an option; DESIGN.md 6 puts a multiplier
-    /// on every overlap FE node): 0 (default): every node (g = 0 exactly); > 0:
-    /// band-limited, g = 0 kept for the node profiles of each band column with Y
-    /// wavelengths of at least this many h (the leading discrete prolate spheroidal
-    /// sequences of the column, half-bandwidth 1 / value) and for the end rows'
-    /// profiles along x (constraint_end_wavelength; the patch test needs them),
-    /// lambda = R^T (R A R^T)^-1 R (-g), still an exact projection. The nodal
-    /// constraint makes the FE follow the mesh-scale alias of a burst the mesh
-    /// cannot carry and reflects it (S at 26 deg, 1.5 h: 0.42 of its energy); the
-    /// band-limited one leaves that part to the fine damping.
-    double constraint_wavelength = 0.0;
     /// The band-limited constraint's end rows: their node profiles along x with X
     /// wavelengths of at least this many h (the patch test needs the uniform one;
     /// Fourier modes on a periodic row, DPSS otherwise). 4: every X wavelength a

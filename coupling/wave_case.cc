@@ -74,7 +74,7 @@ namespace coupling
     // filtered damping (width > 0); a DEM -> FE packet starts beyond it, so that
     // all of it is incident
     const double layer_h =
-        dem_to_fem && wc.fine_damping_width > 0.0 ? wc.fine_damping_layer * h : 0.0;
+        dem_to_fem && wc.handshake.fine_damping_width > 0.0 ? wc.handshake.fine_damping_layer * h : 0.0;
     const double travel = 6 * sig + 3 * h * static_cast<double>(wc.band_cells) + layer_h;
     c.band_rows = wc.band_cells;
     c.shape = wc.shape;
@@ -119,13 +119,7 @@ namespace coupling
     };
     c.build(ufield, vfield, 0.0, [&](const dealii::Point<2> &p) { return curl(ufield, p); },
             [&](const dealii::Point<2> &p) { return curl(vfield, p); });
-    c.hs->fine_damping = wc.fine_damping;
-    c.hs->fine_damping_width = wc.fine_damping_width;
-    c.hs->fine_damping_layer = wc.fine_damping_layer;
-    c.hs->fine_damping_ramp_power = wc.fine_damping_ramp_power;
-    c.hs->fine_damping_rotations = wc.fine_damping_rotations;
-    c.hs->constraint_wavelength = wc.constraint_wavelength;
-    c.hs->lumped = wc.lumped;
+    c.hs->set_options(wc.handshake);
     c.hs->correct_velocities();
     auto side_energy = [&]() { return c.side_energy(dem_to_fem); };
     // normal incidence: the wave running away from the band on the incident side,
@@ -401,6 +395,16 @@ namespace coupling
       // at 4 h and 29.7 deg through the plain method (1e9 1/s) read 6.9e-3 when the
       // reference had left, 1.04e-2 half a window later and settled at 1.12e-2
       // (2.2 t1).
+      // Nothing is read before all that the band can send back has reached the
+      // measured side: the trailing edge of the packet's reflection from the band's
+      // far end, back through the band and the absorbing layer, at the Y speed
+      // (the window's centre lags half a window). Without this floor a long layer
+      // read too early: the settle rule below saw nothing growing yet and stopped
+      // (a 24 h layer: P at 4 h read 9.1e-8 at 596 steps; session 11).
+      const double t_back = t1 + (layer_h + (y_b - y_a) + 2 * row) / (cw * cs) +
+                            0.5 * static_cast<double>(n_w) * c.dem.dt();
+      while (c.dem.time < t_back)
+        step_both(), record();
       double ref_side = averaged(hist_ref);
       while (ref_side > 1e-2 * e_ref0 && c.dem.time < 3.0 * t1)
       {

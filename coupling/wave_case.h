@@ -35,6 +35,7 @@
 // h is the FE cell height in the band (d sqrt(3)).
 #pragma once
 
+#include "coupling/handshake_options.h"
 #include "coupling/weights.h"
 #include "dem/parameters.h"
 
@@ -57,13 +58,8 @@ namespace coupling
     dem::PlaneState plane_state = dem::PlaneState::plane_strain;
     dem::Material material;
     double element_size = 1e-6; ///< d
-    double fine_damping = 0.0;  ///< Handshake::fine_damping, 1/s
-    double fine_damping_width = 0.0;    ///< Handshake::fine_damping_width
-    double fine_damping_layer = 0.0;    ///< Handshake::fine_damping_layer
-    double fine_damping_ramp_power = 1.0; ///< Handshake::fine_damping_ramp_power
-    bool fine_damping_rotations = false;  ///< Handshake::fine_damping_rotations
-    double constraint_wavelength = 0.0; ///< Handshake::constraint_wavelength
-    bool lumped = false;        ///< Handshake::lumped
+    /// the handshake's options (HandshakeOptions' defaults: the plain method, all off)
+    HandshakeOptions handshake;
     std::size_t band_cells = 4; ///< overlap band height in FE cell rows (h each)
     WeightShape shape = WeightShape::linear;
     /// also run the pure-DEM (DEM -> FE) or pure-FE (FE -> DEM) reference

@@ -1,5 +1,6 @@
 #include "apps/common/slide_parameters.h"
 
+#include "apps/common/handshake_parameters.h"
 #include "apps/common/parameter_helpers.h"
 
 #include <algorithm>
@@ -41,45 +42,7 @@ namespace app
       prm.declare_entry("Weight function", "linear", Patterns::Selection("linear|cosine"),
                         "FE weight across the band: linear (default) or cosine. Linear passes the "
                         "patch test exactly and reflects less (docs/coupling.md).");
-      prm.declare_entry("Fine damping", num(c.fine_damping), Patterns::Double(0),
-                        "Fine-fluctuation damping rate at the FE end of the bands in 1/s (>= 0; "
-                        "0 = off). It absorbs the fine part of the waves the band would send back; "
-                        "with the two defaults below, 4e9 at d = 1 um (scale it as 1 / d) meets every "
-                        "wave gate and costs a long wave < 1e-3 of its energy; the coupling is "
-                        "stable without it (docs/coupling.md).");
-      prm.declare_entry("Fine damping width", num(c.fine_damping_width), Patterns::Double(0, 4),
-                        "> 0 (0..4; default 0.6): the width sigma / h of the degree-2 Gaussian fit of "
-                        "the DEM velocities that the fine part is measured against, damped in a "
-                        "dissipative form; 0: the fine damping relaxes the band's DEM velocities "
-                        "towards the FE velocity (DESIGN.md 6's plain method: a 1.5 h burst returns "
-                        "up to 0.42; docs/coupling.md).");
-      prm.declare_entry("Fine damping layer", num(c.fine_damping_layer), Patterns::Double(0, 16),
-                        "With Fine damping width > 0: an absorbing layer of this many FE cell "
-                        "heights h (0..16; 0 = none) of DEM beyond each band's DEM end, damped by the "
-                        "same filter, the rate ramped from 0 at its outer edge to Fine damping at "
-                        "the band's FE end (docs/coupling.md). Damage must stay Safe distance away "
-                        "from the layer too.");
-      prm.declare_entry("Fine damping ramp power", num(c.fine_damping_ramp_power), Patterns::Double(1, 8),
-                        "The absorbing ramp's shape, 1..8: the rate rises as t^p, t linear from 0 "
-                        "at the layer's outer edge to 1 at the band's FE end (1: linear, the "
-                        "default; 3 over 16 h takes the 1 h bursts, docs/coupling.md).");
-      prm.declare_entry("Fine damping rotations", c.fine_damping_rotations ? "true" : "false",
-                        Patterns::Bool(),
-                        "With Fine damping width > 0: damp the fine part of the DEM rotations too "
-                        "(the element spin against the spin of the fitted velocities); false by "
-                        "default (it costs a long S wave 2.8e-4 of its energy at the defaults).");
-      prm.declare_entry("Constraint wavelength", num(c.constraint_wavelength), Patterns::Double(0, 64),
-                        "0 (default): the velocity constraint on every band node; > 0 (0..64): "
-                        "band-limited, kept for the band's node profiles with Y wavelengths of at "
-                        "least this many FE cell heights h (discrete prolate spheroidal sequences of "
-                        "each node column, and the end rows' profiles along x with X wavelengths "
-                        ">= 4 h); use with Fine damping width > 0. 3 halves the worst burst but the "
-                        "end rows' modes make the solve dense on long rows (docs/coupling.md).");
-      prm.declare_entry("Multiplier solve", "exact", Patterns::Selection("exact|lumped"),
-                        "exact (default): the multipliers of the velocity constraint from one sparse LDL^T "
-                        "factorisation; lumped: the multiplier matrix replaced by its row sums (one "
-                        "diagonal solve, the constraint met only in part; its error: "
-                        "docs/coupling.md).");
+      declare_handshake_options(prm, c.handshake);
       prm.declare_entry("FE growth ratio", num(c.growth_ratio), Patterns::Double(1, 4),
                         "Ratio of successive FE cell heights away from the band, 1..4.");
       prm.declare_entry("FE max cell size", num(c.max_cell), Patterns::Double(0),
@@ -195,13 +158,7 @@ namespace app
       c.overlap_cells = static_cast<unsigned int>(prm.get_integer("Overlap cells"));
       c.shape = prm.get("Weight function") == "cosine" ? coupling::WeightShape::cosine
                                                        : coupling::WeightShape::linear;
-      c.fine_damping = prm.get_double("Fine damping");
-      c.fine_damping_width = prm.get_double("Fine damping width");
-      c.fine_damping_layer = prm.get_double("Fine damping layer");
-      c.fine_damping_ramp_power = prm.get_double("Fine damping ramp power");
-      c.fine_damping_rotations = prm.get_bool("Fine damping rotations");
-      c.constraint_wavelength = prm.get_double("Constraint wavelength");
-      c.lumped = prm.get("Multiplier solve") == "lumped";
+      c.handshake = parse_handshake_options(prm);
       c.growth_ratio = prm.get_double("FE growth ratio");
       c.max_cell = prm.get_double("FE max cell size");
       c.safe_distance = prm.get_double("Safe distance");

@@ -79,7 +79,7 @@ TEST(CoupledSlide, PressedContactMatchesPureDem)
   cp.dem_layer = 12e-6;
   // d = 2 um: no absorbing layer (4 h = 13.9 um would not fit the 12 um layer),
   // the rate scaled to d as slide_quick.prm does (the press is static anyway)
-  cp.fine_damping_layer = 0.0, cp.fine_damping = 2e9;
+  cp.handshake.fine_damping_layer = 0.0, cp.handshake.fine_damping = 2e9;
   coupling::CoupledSlide cs(mat, dp, sp, rp, cp);
   const Pressed b = press(cs.run());
   const double applied = sp.pressure * pure.scene.area;
@@ -125,7 +125,7 @@ TEST(CoupledSlide, DamageMarginsFollowTheLayer)
     coupling::CoupledSlideParameters cp;
     cp.dem_layer = layers[k];
     // no absorbing layer, but in the third run one of 1 h (d sqrt(3) = 3.46 um)
-    cp.fine_damping_layer = k == 2 ? 1.0 : 0.0, cp.fine_damping = 2e9;
+    cp.handshake.fine_damping_layer = k == 2 ? 1.0 : 0.0, cp.handshake.fine_damping = 2e9;
     coupling::CoupledSlide cs(mat, dp, sp, rp, cp);
     press(cs.run());
     margin[k] = cs.margins(true).plastic;

@@ -147,7 +147,7 @@ namespace
     coupling::CoupledSlideParameters cp;
     cp.dem_layer = 12e-6;
     // d = 2 um: no absorbing layer (4 h = 13.9 um would not fit), as slide_quick.prm
-    cp.fine_damping_layer = 0.0, cp.fine_damping = 2e9;
+    cp.handshake.fine_damping_layer = 0.0, cp.handshake.fine_damping = 2e9;
     coupling::CoupledSlide cs(dem::Material(), dp, sp, rp, cp, comm);
     ranks_with_cells = dealii::Utilities::MPI::sum(
         cs.lower.fe->n_local_cells() > 0 && cs.upper.fe->n_local_cells() > 0 ? 1u : 0u, comm);

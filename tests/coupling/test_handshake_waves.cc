@@ -38,7 +38,12 @@ namespace
   {
     test::Column c;
     c.mat.plasticity = false;
-    c.nx = 8, c.fe_rows = 60, c.band_rows = band_rows, c.dem_rows = 110;
+    // 110 DEM rows leave the far face out of reach for layers up to 16 h; a longer
+    // layer moves the start and the transit by its height each, so 3 rows per h more
+    c.nx = 8, c.fe_rows = 60, c.band_rows = band_rows,
+    c.dem_rows = 110 + (dem_to_fem && width > 0.0 && layer > 16.0
+                            ? static_cast<std::size_t>(std::ceil(3.0 * (layer - 16.0)))
+                            : 0);
     const double row = c.row(), fe_h = c.fe_rows * 2 * row;
     const double y_b = fe_h, y_a = fe_h - c.band_rows * 2 * row;
     // a DEM -> FE pulse starts beyond the absorbing layer (it acts only with the
@@ -176,7 +181,7 @@ namespace
     coupling::WaveCase wc;
     wc.wave = wave == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
     wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lambda_over_h, wc.angle_deg = angle_deg;
-    wc.fine_damping = fine_damping, wc.fine_damping_width = width, wc.fine_damping_layer = layer;
+    wc.handshake.fine_damping = fine_damping, wc.handshake.fine_damping_width = width, wc.handshake.fine_damping_layer = layer;
     return coupling::run_wave_case(wc);
   }
 } // namespace
@@ -264,7 +269,7 @@ TEST(HandshakeWaves, EightCellBandsBurstAtNormalIncidence)
   {
     coupling::WaveCase wc;
     wc.wave = w == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
-    wc.dem_to_fem = true, wc.lambda_over_h = 1.5, wc.fine_damping = 1e9, wc.band_cells = 8;
+    wc.dem_to_fem = true, wc.lambda_over_h = 1.5, wc.handshake.fine_damping = 1e9, wc.band_cells = 8;
     const coupling::WaveResult r = coupling::run_wave_case(wc);
     double l, lost_d = 0, lost_u = 0;
     reflected_fraction(w, true, 2.5e-6, l, 1e9, &lost_d, 8);
@@ -371,8 +376,8 @@ TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
   {
     coupling::WaveCase wc;
     wc.wave = w == Wave::P ? coupling::WaveType::P : coupling::WaveType::S;
-    wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lh, wc.angle_deg = ang, wc.fine_damping = 4e9;
-    wc.fine_damping_width = 0.6, wc.fine_damping_layer = 4.0, wc.constraint_wavelength = 0.0;
+    wc.dem_to_fem = dem_to_fem, wc.lambda_over_h = lh, wc.angle_deg = ang, wc.handshake.fine_damping = 4e9;
+    wc.handshake.fine_damping_width = 0.6, wc.handshake.fine_damping_layer = 4.0, wc.handshake.constraint_wavelength = 0.0;
     return coupling::run_wave_case(wc);
   };
   for (Wave w : {Wave::P, Wave::S})
@@ -411,22 +416,24 @@ TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
 // incidence, where the group velocity vanishes. A damping that rises over a few
 // wavelengths sends such slow waves back: the scenes' 4 h linear layer returns
 // 0.12 of a 1 h S burst at normal incidence (of the energy that reached the band)
-// and 3.4e-2 of a P burst at 10 deg. A layer of 16 h with the rate rising as t^3
-// (a gentle onset; the same filter) at 2.5e9 1/s, with the rotations' fine part
+// and 3.4e-2 of a P burst at 10 deg. A layer of 24 h with the rate rising as t^3
+// (a gentle onset; the same filter) at 1.7e9 1/s, with the rotations' fine part
 // damped too (the zone-edge S wave carries half its energy in rotation), takes
-// the bursts of 1-1.5 h at 0-40 deg below the 2 % but one. Measured
-// (this test's cases, settled measure): 1 h <= 3.9e-3 but for S at normal
-// incidence; 1.5 h <= 5.1e-3; 4 h <= 3.6e-3; a long pulse loses P 1.5e-4 / S
-// 6.0e-4 (limit 1e-3). KNOWN GAP: S at 1 h and normal incidence, 2.17e-2 at 3
-// transit times and still growing (3.5e-2 at 7 in a column twice as long, the
-// reference holding 10 % of the packet that never leaves: the slow part near
-// the zone edge, which any finite layer sends back in part).
+// every burst of 1-1.5 h at 0-40 deg below the 2 % (session 11; the 16 h
+// layer of session 9 at 2.5e9 left S at 1 h and normal incidence at 2.17e-2).
+// Measured (this test's cases, the settled measure, read at most at 3 transit
+// times): S at 1 h and 0 deg 1.19e-2, the other 1 h cases <= 1.2e-3; 1.5 h <=
+// 2.9e-3; 4 h <= 3.8e-3; a long pulse loses P 1.4e-4 / S 4.9e-4 (limit 1e-3).
+// Not gated here: the 1 h S packet at normal incidence sits on the zone edge,
+// and what its slowest part sends back keeps coming after 3 transit times (a
+// column twice as long, read at 6: 2.41e-2 with 24 h, 1.56e-2 with 32 h, 3.66e-2
+// with 16 h).
 TEST(HandshakeWaves, GradedAbsorberTakesTheZoneEdgeBurst)
 {
   auto graded = [](coupling::WaveCase &wc)
   {
-    wc.fine_damping = 2.5e9, wc.fine_damping_width = 0.6, wc.fine_damping_layer = 16.0;
-    wc.fine_damping_ramp_power = 3.0, wc.fine_damping_rotations = true;
+    wc.handshake.fine_damping = 1.7e9, wc.handshake.fine_damping_width = 0.6, wc.handshake.fine_damping_layer = 24.0;
+    wc.handshake.fine_damping_ramp_power = 3.0, wc.handshake.fine_damping_rotations = true;
   };
   for (Wave w : {Wave::P, Wave::S})
   {
@@ -438,24 +445,14 @@ TEST(HandshakeWaves, GradedAbsorberTakesTheZoneEdgeBurst)
         wc.dem_to_fem = true, wc.lambda_over_h = lh, wc.angle_deg = ang;
         graded(wc);
         const coupling::WaveResult r = coupling::run_wave_case(wc);
-        const bool gap = w == Wave::S && lh == 1.0 && ang == 0.0;
         std::printf("graded absorber: burst %s at %.3g h, %.1f deg returns %.3g of the %.3g of it "
-                    "that reached the band%s\n",
+                    "that reached the band\n",
                     w == Wave::P ? "P" : "S", lh, r.angle_deg, r.reflected_reference,
-                    r.incident_fraction, gap ? " (KNOWN GAP above 2e-2)" : "");
+                    r.incident_fraction);
         EXPECT_GE(r.reflected_reference, 0.0);
         // the measure holds: a fair share of the packet arrived (0.14 for P at 1 h
         // and 0 deg, whose packet sits on the zone edge; >= 0.41 elsewhere)
         EXPECT_GT(r.incident_fraction, 0.1);
-        if (gap)
-        {
-          EXPECT_LT(r.reflected_reference, 2.4e-2); // regression: measured 2.17e-2 + 10 %
-          if (std::getenv("FDC_KNOWN_GAPS"))
-          {
-            EXPECT_LT(r.reflected_reference, 2e-2);
-          }
-          continue;
-        }
         EXPECT_LT(r.reflected_reference, 2e-2); // the burst gate
       }
     // the long waves pass: a 4 h packet, and the long pulse's loss to the damping
@@ -465,8 +462,8 @@ TEST(HandshakeWaves, GradedAbsorberTakesTheZoneEdgeBurst)
     graded(wc);
     const coupling::WaveResult r4 = coupling::run_wave_case(wc);
     double l, lost_d = 0, lost_u = 0;
-    reflected_fraction(w, true, 2.5e-6, l, 2.5e9, &lost_d, 4, 0.6, 0.0, 16.0, 3.0, true);
-    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.6, 0.0, 16.0, 3.0, true);
+    reflected_fraction(w, true, 2.5e-6, l, 1.7e9, &lost_d, 4, 0.6, 0.0, 24.0, 3.0, true);
+    reflected_fraction(w, true, 2.5e-6, l, 0.0, &lost_u, 4, 0.6, 0.0, 24.0, 3.0, true);
     std::printf("graded absorber, %s: 4 h returns %.3g; a long pulse loses %.3g to the damping\n",
                 w == Wave::P ? "P" : "S", r4.reflected_reference, lost_d - lost_u);
     EXPECT_LT(r4.reflected_reference, 1e-2); // the 4 h gate
