@@ -64,7 +64,8 @@ namespace
     prm.declare_entry("Wavelengths over h", "4, 8", Patterns::List(Patterns::Double(1, 64), 1),
                       "Wavelengths in FE cell heights of the band (h = d sqrt(3)), 1 <= "
                       "lambda / h <= 64 (below 2: waves the mesh cannot carry).");
-    // the defaults: the filtered handshake, as coupled_slide's (coupling/parameters.h)
+    // the defaults: the filtered handshake, as coupled_slide's
+    // (coupling::filtered_handshake(), coupling/handshake_options.h)
     app::declare_handshake_options(prm, coupling::filtered_handshake());
     prm.declare_entry("Overlap cells", "4", Patterns::Integer(1, 32),
                       "Height of the overlap band in FE cell rows (h = d sqrt(3) each), 1..32.");

@@ -902,8 +902,9 @@ namespace coupling
       // Measured (2026-12-13, wave_test, 4 h layer, 4e9 1/s, read when the
       // reference had left): a 1 h S burst at normal incidence returned 0.11 of
       // what reached the band, 54 % of it in rotation; with this 5.6e-2 (with a
-      // 16 h layer and p = 3: 1.7e-2 -> 1.2e-2; 2.17e-2 read settled; with 24 h at
-      // 1.7e9 1/s, 1.19e-2 settled: parameters/wave_burst.prm).
+      // 16 h layer and p = 3: 1.7e-2 -> 1.2e-2; 2.17e-2 read settled, 2.16e-2 with
+      // session 11's reading floor; with 24 h at 1.7e9 1/s, 1.19e-2 settled:
+      // parameters/wave_burst.prm).
       if (fine_damping_rotations)
         for (std::size_t i = 0; i < nb; ++i)
         {

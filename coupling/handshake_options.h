@@ -10,7 +10,7 @@ namespace coupling
   /// (CoupledSlideParameters), the wave cases (WaveCase) and the apps' parameter
   /// files hand them on whole (apps/common/handshake_parameters.h declares and
   /// reads them). The defaults here are the plain method's (everything off);
-  /// the scenes' are in CoupledSlideParameters.
+  /// the scenes' are filtered_handshake() below.
   struct HandshakeOptions
   {
     /// The lumped variant (an option; the exact solve is the default): the

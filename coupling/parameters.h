@@ -20,7 +20,7 @@ namespace coupling
     /// filtered handshake: fine damping 4e9 1/s at d = 1 um, so a scene of d = 2
     /// um takes 2e9; the fit's width 0.6 h; a 4 h linear absorbing layer, which
     /// must be thinner than dem_layer, damage kept Safe distance away from it too;
-    /// the 1 h bursts want a 24 h layer rising as t^3, thicker than the scenes'
+    /// the 1 h bursts want a 16-24 h layer rising as t^3, thicker than the scenes'
     /// DEM layers afford: docs/coupling.md). The band-limited constraint
     /// (constraint_wavelength 3) takes the bursts to <= 9.2e-3 but makes the solve
     /// dense on long rows: the paper's scene 1.63x slower than the nodal one.

@@ -395,14 +395,25 @@ namespace coupling
       // at 4 h and 29.7 deg through the plain method (1e9 1/s) read 6.9e-3 when the
       // reference had left, 1.04e-2 half a window later and settled at 1.12e-2
       // (2.2 t1).
-      // Nothing is read before all that the band can send back has reached the
-      // measured side: the trailing edge of the packet's reflection from the band's
-      // far end, back through the band and the absorbing layer, at the Y speed
-      // (the window's centre lags half a window). Without this floor a long layer
-      // read too early: the settle rule below saw nothing growing yet and stopped
-      // (a 24 h layer: P at 4 h read 9.1e-8 at 596 steps; session 11).
-      const double t_back = t1 + (layer_h + (y_b - y_a) + 2 * row) / (cw * cs) +
-                            0.5 * static_cast<double>(n_w) * c.dem.dt();
+      // Nothing is read before what the band and the absorbing layer send back can
+      // have reached the measured side: the trailing edge of the packet's
+      // reflection from the far end (DEM -> FE: the band's FE end, back through the
+      // band and the layer; FE -> DEM: the layer's outer edge beyond the band, back
+      // through both), at the Y speed of the slower wave type (an oblique P packet's
+      // converted S; cos theta_S >= cos theta_P), the window's centre lagging half a
+      // window. Without this floor a long layer read too early: the settle rule
+      // below saw nothing growing yet and stopped (a 24 h layer: P at 4 h read
+      // 9.1e-8 at 596 steps; session 11). The short waves are slower than cw
+      // still: for them the settle rule is the backstop.
+      const double layer_beyond = dem_to_fem ? 0.0 : wc.handshake.absorbing_layer(c.d);
+      const double c_back =
+          wave == WaveType::P && angle_deg > 0.0
+              ? std::min(cw, std::sqrt(c.mat.shear_modulus() / c.mat.density))
+              : cw;
+      // (at most the cap of 3 t1 below, which the far faces' echoes keep clear of)
+      const double t_back =
+          std::min(3.0 * t1, t1 + (layer_h + 2 * layer_beyond + (y_b - y_a) + 2 * row) / (c_back * cs) +
+                                 0.5 * static_cast<double>(n_w) * c.dem.dt());
       while (c.dem.time < t_back)
         step_both(), record();
       double ref_side = averaged(hist_ref);

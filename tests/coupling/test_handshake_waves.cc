@@ -419,8 +419,9 @@ TEST(HandshakeWaves, FilteredHandshakeTakesTheBurstAndSparesLongWaves)
 // and 3.4e-2 of a P burst at 10 deg. A layer of 24 h with the rate rising as t^3
 // (a gentle onset; the same filter) at 1.7e9 1/s, with the rotations' fine part
 // damped too (the zone-edge S wave carries half its energy in rotation), takes
-// every burst of 1-1.5 h at 0-40 deg below the 2 % (session 11; the 16 h
-// layer of session 9 at 2.5e9 left S at 1 h and normal incidence at 2.17e-2).
+// every burst of 1-1.5 h at 0-40 deg below the 2 % (wave_burst.prm's 28
+// cases; this test runs 1 and 1.5 h at 0-26 deg) (session 11; the 16 h layer of
+// session 9 at 2.5e9 left S at 1 h and normal incidence at 2.17e-2).
 // Measured (this test's cases, the settled measure, read at most at 3 transit
 // times): S at 1 h and 0 deg 1.19e-2, the other 1 h cases <= 1.2e-3; 1.5 h <=
 // 2.9e-3; 4 h <= 3.8e-3; a long pulse loses P 1.4e-4 / S 4.9e-4 (limit 1e-3).
