@@ -73,8 +73,10 @@ namespace coupling
     // the absorbing layer (Handshake::fine_damping_layer) acts only with the
     // filtered damping (width > 0); a DEM -> FE packet starts beyond it, so that
     // all of it is incident
-    const double layer_h =
-        dem_to_fem && wc.handshake.fine_damping_width > 0.0 ? wc.handshake.fine_damping_layer * h : 0.0;
+    // (the layer's thickness in this column's h; on the DEM side beyond the band)
+    const double absorbing_h =
+        wc.handshake.fine_damping_width > 0.0 ? wc.handshake.fine_damping_layer * h : 0.0;
+    const double layer_h = dem_to_fem ? absorbing_h : 0.0;
     const double travel = 6 * sig + 3 * h * static_cast<double>(wc.band_cells) + layer_h;
     c.band_rows = wc.band_cells;
     c.shape = wc.shape;
@@ -405,7 +407,7 @@ namespace coupling
       // below saw nothing growing yet and stopped (a 24 h layer: P at 4 h read
       // 9.1e-8 at 596 steps; session 11). The short waves are slower than cw
       // still: for them the settle rule is the backstop.
-      const double layer_beyond = dem_to_fem ? 0.0 : wc.handshake.absorbing_layer(c.d);
+      const double layer_beyond = dem_to_fem ? 0.0 : absorbing_h;
       const double c_back =
           wave == WaveType::P && angle_deg > 0.0
               ? std::min(cw, std::sqrt(c.mat.shear_modulus() / c.mat.density))

@@ -76,12 +76,11 @@ namespace
         [&](const dealii::Point<2> &p) { return wave == Wave::S ? -0.5 * fp(p[1]) : 0.0; },
         [&](const dealii::Point<2> &p)
         { return wave == Wave::S ? -0.5 * dir * cw * fpp(p[1]) : 0.0; });
-    c.hs->fine_damping = fine_damping;
-    c.hs->fine_damping_width = width;
-    c.hs->fine_damping_layer = layer;
-    c.hs->fine_damping_ramp_power = ramp_power;
-    c.hs->fine_damping_rotations = rotations;
-    c.hs->constraint_wavelength = wavelength;
+    coupling::HandshakeOptions o;
+    o.fine_damping = fine_damping, o.fine_damping_width = width, o.fine_damping_layer = layer;
+    o.fine_damping_ramp_power = ramp_power, o.fine_damping_rotations = rotations;
+    o.constraint_wavelength = wavelength;
+    c.hs->set_options(o);
     c.hs->correct_velocities();
     auto total = [&]()
     {
