@@ -467,6 +467,12 @@ TEST(HandshakeWaves, GradedAbsorberTakesTheZoneEdgeBurst)
     std::printf("graded absorber, %s: 4 h returns %.3g; a long pulse loses %.3g to the damping\n",
                 w == Wave::P ? "P" : "S", r4.reflected_reference, lost_d - lost_u);
     EXPECT_LT(r4.reflected_reference, 1e-2); // the 4 h gate
+    // the reading waited for the band's reflection to come back through the 24 h
+    // layer (run_wave_case's floor): measured P 1.93e-4 / S 3.79e-3; read before it,
+    // P gave 9.1e-8 (session 11). The band alone returns >= 1e-4 of a 4 h packet
+    // (the 4 h layer: P 1.89e-4), so 1e-5 is 10x below what arrives, 100x above
+    // the early reading
+    EXPECT_GT(r4.reflected_reference, 1e-5);
     EXPECT_GT(lost_d - lost_u, 0.0);         // the dissipative form takes, never gives
     EXPECT_LT(lost_d - lost_u, 1e-3);        // the bound for a long wave
   }
