@@ -617,6 +617,12 @@ int main(int argc, char **argv)
     const auto &lr = rows.back();
     const double balance_err =
         lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
+    // what the damping took (pair damping and, coupled, the handshake's fine damping
+    // and absorbing layer): it bounds what an absorbing layer's imperfection can
+    // change in the scene (the energy it sends back is a fraction of what it takes;
+    // docs/coupling.md, "What the absorbing layer costs the scene")
+    const double damping_share =
+        lr.energy.external != 0 ? std::abs(lr.energy.damping) / std::abs(lr.energy.external) : 0;
     dem::JsonObject j;
     j.text("model", sp.model)
         .flag("stable", true)
@@ -672,6 +678,7 @@ int main(int argc, char **argv)
         .num("welds_completed", static_cast<double>(run.sys.bonds.welds_completed))
         .num("breaks_completed", static_cast<double>(run.sys.bonds.breaks_completed))
         .num("energy_balance_error", balance_err)
+        .num("damping_share_of_work", damping_share)
         .num("fabric_fallback_element_steps", static_cast<double>(run.sys.fabric_fallbacks))
         .interaction(dem_prm.interaction)
         .run(run.sys.e.size(), run.sys.step_count, wall,
@@ -807,14 +814,15 @@ int main(int argc, char **argv)
                 "  mean COF by thirds of the slide %.3f / %.3f / %.3f, final window mean %.3f\n"
                 "  fragments %zu (load-carrying %zu, rolling %zu, wedges %zu, transfer %zu), "
                 "largest %zu elements; welds %zu, broken pairs %zu\n"
-                "  energy balance error %.3g of the work\n",
+                "  energy balance error %.3g of the work; the damping took %.3g of it%s\n",
                 run.distance() * 1e6, run.sys.step_count, wall,
                 static_cast<double>(run.sys.step_count) * static_cast<double>(run.sys.e.size()) /
                     wall,
                 nthird[0] ? thirds[0] / nthird[0] : 0, nthird[1] ? thirds[1] / nthird[1] : 0,
                 nthird[2] ? thirds[2] / nthird[2] : 0, lr.cof_mean, fin.fragments.size(),
                 lr.load_carrying, lr.rolling, lr.wedges, lr.transfer, max_el,
-                run.sys.bonds.welds_completed, run.sys.bonds.breaks_completed, balance_err);
+                run.sys.bonds.welds_completed, run.sys.bonds.breaks_completed, balance_err,
+                damping_share, coupled ? " (pair damping and the handshake's fine damping)" : " (pair damping)");
     std::printf("  stages %s: stage I to %.1f um (mean COF %.3f), stage II to %.1f um (%.3f)",
                 stages.description().c_str(), stages.stage_i_end * 1e6, stages.mean_cof[0],
                 stages.stage_iii_start * 1e6, stages.mean_cof[1]);
