@@ -617,10 +617,11 @@ int main(int argc, char **argv)
     const auto &lr = rows.back();
     const double balance_err =
         lr.energy.external != 0 ? std::abs(lr.energy.balance()) / std::abs(lr.energy.external) : 0;
-    // what the damping took (pair damping and, coupled, the handshake's fine damping
-    // and absorbing layer): it bounds what an absorbing layer's imperfection can
-    // change in the scene (the energy it sends back is a fraction of what it takes;
-    // docs/coupling.md, "What the absorbing layer costs the scene")
+    // what the damping took (all of it: pair and mass damping and, coupled, the FE's
+    // and the handshake's band and absorbing layer): it bounds what an absorbing
+    // layer's imperfection can change in the scene (the energy it sends back is a
+    // fraction of what it takes; docs/coupling.md, "What the absorbing layer changes
+    // in the scene")
     const double damping_share =
         lr.energy.external != 0 ? std::abs(lr.energy.damping) / std::abs(lr.energy.external) : 0;
     dem::JsonObject j;
@@ -822,7 +823,9 @@ int main(int argc, char **argv)
                 nthird[2] ? thirds[2] / nthird[2] : 0, lr.cof_mean, fin.fragments.size(),
                 lr.load_carrying, lr.rolling, lr.wedges, lr.transfer, max_el,
                 run.sys.bonds.welds_completed, run.sys.bonds.breaks_completed, balance_err,
-                damping_share, coupled ? " (pair damping and the handshake's fine damping)" : " (pair damping)");
+                damping_share,
+                coupled ? " (all damping: pair and mass, FE, the handshake's band and layer)"
+                        : " (pair and mass damping)");
     std::printf("  stages %s: stage I to %.1f um (mean COF %.3f), stage II to %.1f um (%.3f)",
                 stages.description().c_str(), stages.stage_i_end * 1e6, stages.mean_cof[0],
                 stages.stage_iii_start * 1e6, stages.mean_cof[1]);

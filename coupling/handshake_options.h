@@ -88,9 +88,10 @@ namespace coupling
   /// um (the settled measure: 1.5 h bursts <= 1.41e-2 at 0-40 deg, 4 h <= 3.6e-3
   /// at 0-30 deg, a long pulse loses <= 5.9e-4; not met: 1 h bursts, S 0.12 at 0
   /// deg (the 24 h graded layer of parameters/wave_burst.prm meets it; in the
-  /// sliding scene no layer, this one and an 8 h graded one agree within the
-  /// scene's run-to-run spread: scripts/absorber_scene.sh, session 12), and P at
-  /// 4 h and 44 deg, 1.58e-2;
+  /// sliding scene the damping takes 0.4-0.8 % of the work, so this return is
+  /// about 0.1 % of it, and no layer, this one and an 8 h graded one show no
+  /// effect beyond the scene's run-to-run spread: scripts/absorber_scene.sh,
+  /// session 12), and P at 4 h and 44 deg, 1.58e-2;
   /// HandshakeWaves.FilteredHandshakeTakesTheBurstAndSparesLongWaves,
   /// docs/coupling.md). The plain method (rate 1e9, width 0, layer 0) returned
   /// 0.15-0.42 of a burst. The fine damping is not needed for stability

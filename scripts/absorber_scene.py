@@ -27,11 +27,14 @@ rows = []
 for col, p in enumerate(("plane_stress", "plane_strain")):
     for v, vlabel in variants:
         for dtf, ls in (("0.2", "-"), ("0.199", "--")):
+            # (the runs of one study must all have slid the same distance)
             d = os.path.join(out, f"{v}_{p}_{dtf}")
             if not os.path.exists(os.path.join(d, "summary.json")):
-                continue
+                sys.exit(f"absorber_scene.py: {d}/summary.json is missing (the run failed?)")
             with open(os.path.join(d, "summary.json")) as f:
                 s = json.load(f)
+            if not s.get("stable", False):
+                sys.exit(f"absorber_scene.py: the run in {d} went unstable")
             with open(os.path.join(d, "timeseries.csv")) as f:
                 ts = list(csv.DictReader(f))
             dist = [float(r["sliding_distance_m"]) * 1e6 for r in ts]
@@ -54,6 +57,7 @@ for col, p in enumerate(("plane_stress", "plane_strain")):
                 "welds_completed": int(s["welds_completed"]),
                 "breaks_completed": int(s["breaks_completed"]),
                 "energy_balance_error": round(s["energy_balance_error"], 5),
+                "sliding_distance_m": s["sliding_distance_m"],
             }
             for k in shares:
                 row[k.replace("_J", "_share_of_work")] = round(float(last[k]) / work, 5)
@@ -75,9 +79,15 @@ for col, p in enumerate(("plane_stress", "plane_strain")):
     axes[1][col].set_xticks([j + 0.4 - w / 2 for j in range(3)])
     axes[1][col].set_xticklabels(["damping", "kinetic", "elastic"])
     axes[1][col].set_ylabel("% of the external work at the end")
+    axes[1][col].set_title("bars: one per run, colour = absorber, pale = dt x0.199", fontsize=8)
     axes[1][col].grid(alpha=0.3, axis="y")
+distances = {round(r["sliding_distance_m"], 9) for r in rows}
+if len(distances) != 1:
+    sys.exit(f"absorber_scene.py: the runs slid different distances: {sorted(distances)}")
+for r in rows:
+    del r["sliding_distance_m"]
 fig.suptitle("Quick scene, coupled: three absorbing layers, two time steps each (the scene's own spread)")
 fig.tight_layout()
-save_png(fig, os.path.join(docs, "absorber_scene.png"))
 write_csv(os.path.join(docs, "absorber_scene.csv"), rows)
+save_png(fig, os.path.join(docs, "absorber_scene.png"))
 print(f"wrote {os.path.join(docs, 'absorber_scene.csv')} ({len(rows)} runs) and absorber_scene.png")

@@ -1,5 +1,5 @@
 """Files written under a temporary name first and renamed (nothing half-written):
-shared by the study scripts (boundary_effects.py, equivalence.py)."""
+shared by the study scripts (boundary_effects.py, equivalence.py, absorber_scene.py)."""
 import csv
 import os
 

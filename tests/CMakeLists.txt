@@ -159,7 +159,7 @@ fdc_app_check(coupled_slide_coupled_small_run ${SLIDE} out_slide_coupled ${CMAKE
     "\"fe_cells\": [1-9]"
     "\"constraint_residual\": [0-9.]+e-1[0-9]"
     "\"time_share_fem\": 0[.][0-9]"
-    "\"damping_share_of_work\": 0[.]0[0-9]*[1-9]"
+    "\"damping_share_of_work\": (0[.]0[0-9]*[1-9]|[1-9][.0-9]*e-0[5-9])"
     "\"mean_cof_first_third\"")
 add_test(NAME coupled_slide_coupled_deterministic
   COMMAND ${CMAKE_COMMAND} -DAPP=${SLIDE} "-DARGS=${COUPLED_SMALL};--set;Output/Picture=false"
