@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -244,6 +245,9 @@ namespace dem
       elem_pair_start_[k + 1] += elem_pair_start_[k];
     elem_pairs_.assign(elem_pair_start_[n], 0);
     metric_slots_.assign(elem_pair_start_[n], MetricSlot{});
+    metric_shape_.assign(n, 0);
+    metric_shapes_.clear();
+    shape_index_.clear();
     {
       std::vector<std::size_t> fill(elem_pair_start_.begin(), elem_pair_start_.end() - 1);
       for (std::size_t k = 0; k < np; ++k)
@@ -540,6 +544,10 @@ namespace dem
     double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     // the element's lattice pairs into its slots (room for all its pairs), phi first
     MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
+    constexpr std::size_t max_slots = 32; // (a fit with more is not attempted)
+    // psi0, psi1, psi2, 1 / w of each slot; for six slots then the same by rows,
+    // padded to eight with zeros (metric_fit<6>)
+    double shape[4 * max_slots + 32];
     std::size_t count = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
@@ -551,16 +559,20 @@ namespace dem
       for (int u = 0; u < 3; ++u)
         for (int v = 0; v < 3; ++v)
           M[u][v] += phi[u] * phi[v];
-      MetricSlot &s = slot[count++];
-      s.psi0 = phi[0], s.psi1 = phi[1], s.psi2 = phi[2];
+      MetricSlot &s = slot[count];
       s.pair = static_cast<std::uint32_t>(pk);
       s.second = static_cast<std::size_t>(p.i[pk]) == k ? 0u : 1u;
-      s.inv_w = 1.0 / (s.second ? pw_b_ : pw_a_)[pk];
+      if (count < max_slots)
+      {
+        double *h = shape + 4 * count;
+        h[0] = phi[0], h[1] = phi[1], h[2] = phi[2];
+        h[3] = 1.0 / (s.second ? pw_b_ : pw_a_)[pk];
+      }
+      ++count;
     }
     metric_ok_[k] = 2;
     metric_n_[k] = 0;
-    // at most 32 lattice pairs (a fit with more is not attempted)
-    if (count < 3 || count > 32)
+    if (count < 3 || count > max_slots)
       return;
     const double det = det3(M);
     const double scale = M[0][0] + M[1][1] + M[2][2];
@@ -576,14 +588,51 @@ namespace dem
     mi[5] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) / det;
     for (std::size_t o = 0; o < count; ++o)
     {
-      MetricSlot &s = slot[o];
-      const double b[3] = {s.psi0, s.psi1, s.psi2};
-      s.psi0 = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
-      s.psi1 = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
-      s.psi2 = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
+      double *h = shape + 4 * o;
+      const double b[3] = {h[0], h[1], h[2]};
+      h[0] = mi[0] * b[0] + mi[1] * b[1] + mi[2] * b[2];
+      h[1] = mi[1] * b[0] + mi[3] * b[1] + mi[4] * b[2];
+      h[2] = mi[2] * b[0] + mi[4] * b[1] + mi[5] * b[2];
     }
+    std::size_t len = 4 * count;
+    if (count == 6)
+    {
+      double *rows = shape + 24;
+      std::fill_n(rows, 32, 0.0);
+      for (std::size_t o = 0; o < 6; ++o)
+        for (std::size_t u = 0; u < 4; ++u)
+          rows[8 * u + o] = shape[4 * o + u];
+      len += 32;
+    }
+    metric_shape_[k] = shape_offset(shape, len);
     metric_n_[k] = static_cast<std::uint8_t>(count);
     metric_ok_[k] = 1;
+  }
+
+  // The offset of a block of psi rows equal to this one bit for bit in
+  // metric_shapes_, appended if there is none (2026-12-21). Elements of one lattice
+  // share a few blocks (every interior element of a regular one the same), so the
+  // fit reads its rows from the caches: until then each element held its own copy,
+  // 192 of the 2,354 bytes a lattice element-step moved from memory (cachegrind,
+  // tests/bench/RESULTS.md).
+  std::uint32_t System::shape_offset(const double *shape, std::size_t len)
+  {
+    std::uint64_t h = 14695981039346656037ull;
+    for (std::size_t q = 0; q < len; ++q)
+    {
+      std::uint64_t bits;
+      std::memcpy(&bits, &shape[q], sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+    }
+    h ^= len;
+    const auto [first, last] = shape_index_.equal_range(h);
+    for (auto it = first; it != last; ++it)
+      if (std::memcmp(&metric_shapes_[it->second], shape, len * sizeof(double)) == 0)
+        return it->second;
+    const auto offset = static_cast<std::uint32_t>(metric_shapes_.size());
+    metric_shapes_.insert(metric_shapes_.end(), shape, shape + len);
+    shape_index_.emplace(h, offset);
+    return offset;
   }
 
   // Volume ratio of element k from its own linked pair lengths: the metric C of an
@@ -605,16 +654,41 @@ namespace dem
   template <std::size_t N> bool System::metric_fit(std::size_t k, double &lnj)
   {
     const MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
+    const double *shape = &metric_shapes_[metric_shape_[k]];
     const std::size_t nb = N != 0 ? N : metric_n_[k];
     // C = sum psi_j r_j^2
     double r2s[32];
     double c[3] = {0, 0, 0};
-    for (std::size_t o = 0; o < nb; ++o)
+    // six slots (2026-12-21): the three sums in the lanes of two vectors, the
+    // weights of two slots in one, from the rows of the shape block (GCC vector
+    // extensions, two lanes: SSE2, the target of this file; every lane does the scalar
+    // operations in the scalar order, so bit for bit; cachegrind, RESULTS.md)
+    typedef double v2d __attribute__((vector_size(16)));
+    typedef long long v2l __attribute__((vector_size(16)));
+    auto load = [](v2d &v, const double *a) { std::memcpy(&v, a, sizeof v); };
+    if constexpr (N == 6)
     {
-      const double r = p.r[slot[o].pair], r2 = r * r;
-      r2s[o] = r2;
-      c[0] += slot[o].psi0 * r2, c[1] += slot[o].psi1 * r2, c[2] += slot[o].psi2 * r2;
+      v2d c01 = {0.0, 0.0}, c2w = {0.0, 0.0}; // (c0, c1), (c2, unused)
+      for (std::size_t o = 0; o < 6; ++o)
+      {
+        const double r = p.r[slot[o].pair], r2 = r * r;
+        r2s[o] = r2;
+        v2d a, b;
+        load(a, shape + 4 * o);
+        load(b, shape + 4 * o + 2);
+        c01 += a * r2;
+        c2w += b * r2;
+      }
+      c[0] = c01[0], c[1] = c01[1], c[2] = c2w[0];
     }
+    else
+      for (std::size_t o = 0; o < nb; ++o)
+      {
+        const double r = p.r[slot[o].pair], r2 = r * r;
+        const double *psi = shape + 4 * o;
+        r2s[o] = r2;
+        c[0] += psi[0] * r2, c[1] += psi[1] * r2, c[2] += psi[2] * r2;
+      }
     const double detc = c[0] * c[2] - c[1] * c[1];
     if (!(detc > 0))
       return false;
@@ -627,15 +701,32 @@ namespace dem
     // links gave weights that put 1e15 Pa into the sides of a debris element when a
     // pair left the lattice): the pair-based closure then.
     double betas[32];
-    for (std::size_t o = 0; o < nb; ++o)
+    if constexpr (N == 6)
     {
-      const MetricSlot &s = slot[o];
-      const double dl = r2s[o] * (g[0] * s.psi0 + g[1] * s.psi1 + g[2] * s.psi2);
-      const double beta = dl * s.inv_w;
-      if (!(beta >= 0.0 && beta <= 4.0))
+      const double *rows = shape + 24;
+      v2l ok = {-1, -1};
+      for (std::size_t h = 0; h < 6; h += 2)
+      {
+        v2d r2, p0, p1, p2, iw;
+        load(r2, r2s + h), load(p0, rows + h), load(p1, rows + 8 + h);
+        load(p2, rows + 16 + h), load(iw, rows + 24 + h);
+        const v2d beta = r2 * ((g[0] * p0 + g[1] * p1) + g[2] * p2) * iw;
+        std::memcpy(betas + h, &beta, sizeof beta);
+        ok &= (beta >= 0.0) & (beta <= 4.0);
+      }
+      if (!(ok[0] & ok[1]))
         return false;
-      betas[o] = beta;
     }
+    else
+      for (std::size_t o = 0; o < nb; ++o)
+      {
+        const double *psi = shape + 4 * o;
+        const double dl = r2s[o] * (g[0] * psi[0] + g[1] * psi[1] + g[2] * psi[2]);
+        const double beta = dl * psi[3];
+        if (!(beta >= 0.0 && beta <= 4.0))
+          return false;
+        betas[o] = beta;
+      }
     auto side = [&](Vec &a, Vec &b, std::size_t o) -> double & { return (slot[o].second ? b : a)[slot[o].pair]; };
     if (fresh_metric_[k])
     {
@@ -946,6 +1037,35 @@ namespace dem
         dva[k] = 0.0, dvb[k] = 0.0;
       }
     }
+
+    /// The products w n_a T_b of both sides' Eq. 1 terms (ElementAccumulators::
+    /// add_traction, the same operations) for np pairs, vectorized: the element sums
+    /// are then adds alone
+    struct TractionProducts
+    {
+      const double *nx, *ny, *wa, *wb, *sa, *sb, *ta, *tb; // pair arrays
+      double *axx, *axy, *ayx, *ayy, *bxx, *bxy, *byx, *byy; // the chunk's products
+    };
+    DEM_VECTOR_CLONES void traction_products(const TractionProducts &a, std::size_t np)
+    {
+      const double *__restrict nxv = a.nx, *__restrict nyv = a.ny, *__restrict wav = a.wa;
+      const double *__restrict wbv = a.wb, *__restrict sav = a.sa, *__restrict sbv = a.sb;
+      const double *__restrict tav = a.ta, *__restrict tbv = a.tb;
+      double *__restrict axx = a.axx, *__restrict axy = a.axy, *__restrict ayx = a.ayx;
+      double *__restrict ayy = a.ayy, *__restrict bxx = a.bxx, *__restrict bxy = a.bxy;
+      double *__restrict byx = a.byx, *__restrict byy = a.byy;
+#pragma GCC ivdep
+      for (std::size_t k = 0; k < np; ++k)
+      {
+        const double nx = nxv[k], ny = nyv[k];
+        const double txa = sav[k] * nx - tav[k] * ny, tya = sav[k] * ny + tav[k] * nx;
+        const double txb = sbv[k] * nx - tbv[k] * ny, tyb = sbv[k] * ny + tbv[k] * nx;
+        const double wxa = wav[k] * nx, wya = wav[k] * ny;
+        const double wxb = wbv[k] * nx, wyb = wbv[k] * ny;
+        axx[k] = wxa * txa, axy[k] = wxa * tya, ayx[k] = wya * txa, ayy[k] = wya * tya;
+        bxx[k] = wxb * txb, bxy[k] = wxb * tyb, byx[k] = wyb * txb, byy[k] = wyb * tyb;
+      }
+    }
   } // namespace
 
   void System::split_pass()
@@ -954,23 +1074,40 @@ namespace dem
     for (std::size_t k = 0; k < n; ++k)
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
     const std::size_t np = p.size();
-    const SplitArrays arrays{p.stage.data(),  p.i.data(),     p.j.data(),     dr_.data(),
-                             du_.data(),      beta_a_.data(), beta_b_.data(), dsm_.data(),     dpu_.data(),
-                             dvb_a_.data(),   dvb_b_.data(),
-                             p.s_ij.data(),   p.s_ji.data(),  p.t_ij.data(),  p.t_ji.data(),
-                             p.q_ij.data(),   p.q_ji.data()};
-    split_pairs(arrays, np, 2.0 * mc_.G, mc_.D);
-    // the element sums in pair order (tried 2026-12-13: in chunks of 256 pairs right
-    // after split_pairs' chunk, to read the side values from L1; no faster, perf
-    // share of the two 13.6 % -> 15.7 %)
-    for (std::size_t k = 0; k < np; ++k)
+    const double two_g = 2.0 * mc_.G, D = mc_.D;
+    // in chunks of 256 pairs (2026-12-21): the split, the products of the element
+    // sums (vectorized, traction_products), and their adds in pair order, while the
+    // chunk's side values are in L1 (until then a second pass over all pairs read
+    // them again: cachegrind, tests/bench/RESULTS.md)
+    constexpr std::size_t chunk = 256;
+    double axx[chunk], axy[chunk], ayx[chunk], ayy[chunk], bxx[chunk], bxy[chunk], byx[chunk],
+        byy[chunk];
+    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
     {
-      if (!in_lattice(p.stage[k]))
-        continue;
-      const int a = p.i[k], b = p.j[k];
-      const double nx = p.nx[k], ny = p.ny[k];
-      acc_[a].add_traction(pw_a_[k], nx, ny, p.s_ij[k], p.t_ij[k]); // the j side: same form
-      acc_[b].add_traction(pw_b_[k], nx, ny, p.s_ji[k], p.t_ji[k]);
+      const std::size_t m = std::min(chunk, np - k0);
+      const SplitArrays arrays{p.stage.data() + k0, p.i.data() + k0,     p.j.data() + k0,
+                               dr_.data() + k0,     du_.data() + k0,     beta_a_.data() + k0,
+                               beta_b_.data() + k0, dsm_.data(),         dpu_.data(),
+                               dvb_a_.data() + k0,  dvb_b_.data() + k0,  p.s_ij.data() + k0,
+                               p.s_ji.data() + k0,  p.t_ij.data() + k0,  p.t_ji.data() + k0,
+                               p.q_ij.data() + k0,  p.q_ji.data() + k0};
+      split_pairs(arrays, m, two_g, D);
+      const TractionProducts t{p.nx.data() + k0,   p.ny.data() + k0,   pw_a_.data() + k0,
+                               pw_b_.data() + k0,  p.s_ij.data() + k0, p.s_ji.data() + k0,
+                               p.t_ij.data() + k0, p.t_ji.data() + k0, axx,
+                               axy,                ayx,                ayy,
+                               bxx,                bxy,                byx,
+                               byy};
+      traction_products(t, m);
+      for (std::size_t o = 0; o < m; ++o)
+      {
+        const std::size_t k = k0 + o;
+        if (!in_lattice(p.stage[k]))
+          continue;
+        ElementAccumulators &A = acc_[p.i[k]], &B = acc_[p.j[k]];
+        A.sxx += axx[o], A.sxy += axy[o], A.syx += ayx[o], A.syy += ayy[o];
+        B.sxx += bxx[o], B.sxy += bxy[o], B.syx += byx[o], B.syy += byy[o];
+      }
     }
   }
 

@@ -15,6 +15,7 @@
 #include "state.h"
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace dem
@@ -339,16 +340,21 @@ namespace dem
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric and split elements)
     Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
-    /// One lattice pair of an element's metric fit (metric_ln_j): psi = M^-1 phi, the
-    /// pair's row of the fit's pseudo-inverse (phi = (X^2, 2XY, Y^2) of its reference
-    /// vector), 1 / w of the element's side (Eq. 1 weight), the pair and which end the
-    /// element is
+    /// One lattice pair of an element's metric fit (metric_ln_j): the pair and which
+    /// end the element is. Its rows (metric_shapes_): psi = M^-1 phi, the pair's row
+    /// of the fit's pseudo-inverse (phi = (X^2, 2XY, Y^2) of its reference vector),
+    /// and 1 / w of the element's side (Eq. 1 weight)
     struct MetricSlot
     {
-      double psi0 = 0, psi1 = 0, psi2 = 0, inv_w = 0;
       std::uint32_t pair = 0, second = 0;
     };
     std::vector<MetricSlot> metric_slots_; // laid out as elem_pairs_ (the first metric_n_)
+    /// the rows psi0, psi1, psi2 and 1 / w of each element's slots: blocks shared by
+    /// the elements whose blocks are equal bit for bit (shape_offset)
+    std::vector<double> metric_shapes_;
+    std::vector<std::uint32_t> metric_shape_; // each element's block in metric_shapes_
+    std::unordered_multimap<std::uint64_t, std::uint32_t> shape_index_; // hash -> block
+    std::uint32_t shape_offset(const double *shape, std::size_t len);
     std::vector<std::uint8_t> metric_n_;   // lattice pairs of each element's fit
     std::vector<std::uint8_t> metric_ok_; // 0: metric_slots_ to compute, 1: valid, 2: degenerate
     Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)

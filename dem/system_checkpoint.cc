@@ -62,5 +62,16 @@ namespace dem
   }
 
   void System::save(CheckpointWriter &w) const { const_cast<System *>(this)->checkpoint(w); }
-  void System::load(CheckpointReader &r) { checkpoint(r); }
+  void System::load(CheckpointReader &r)
+  {
+    checkpoint(r);
+    // the metric fits' rows are not archived: computed again when first needed, from
+    // the same reference vectors, to the same bits (metric_inverse)
+    const std::size_t n = e.size();
+    metric_ok_.assign(n, 0);
+    metric_n_.assign(n, 0);
+    metric_shape_.assign(n, 0);
+    metric_shapes_.clear();
+    shape_index_.clear();
+  }
 } // namespace dem
