@@ -426,6 +426,99 @@ namespace dem
       }
       return outside;
     }
+
+    // The element sums of the pair passes, four at a time (2026-12-21): the fields an
+    // end's terms go to are contiguous (ElementAccumulators: a, fxx, fxy, fyy | sxx,
+    // sxy, syx, syy; LeastSquaresSums: bxx, bxy, byx, byy), so each block of four
+    // products is one vector multiply and one vector add into the element. Every lane
+    // does the scalar operations of add_traction / add_fabric (products commute bit
+    // for bit) and each field gets its terms in pair order, so bit for bit; the scalar
+    // loops took 16 % of a lattice step's instructions (cachegrind, RESULTS.md).
+    typedef double v4d __attribute__((vector_size(32)));
+    inline void add_block(double *to, v4d v) __attribute__((always_inline));
+    inline void add_block(double *to, v4d v)
+    {
+      v4d t;
+      std::memcpy(&t, to, sizeof t);
+      t += v;
+      std::memcpy(to, &t, sizeof t);
+    }
+
+    /// Inputs of lattice_sums and traction_sums: per-pair arrays from the chunk's first
+    /// pair, per-element arrays whole
+    struct PairSumArrays
+    {
+      const std::uint8_t *stage;
+      const std::int32_t *i, *j;
+      const double *nx, *ny, *wa, *wb;
+      const double *s1, *t1, *s2, *t2; // side values (kinematics: the trial's)
+      // the kinematics only:
+      const double *eps, *rx, *ry, *xref, *yref, *sij, *sji;
+      const std::uint8_t *measure; // elements' VolumeMeasure
+      double *acc;                 // ElementAccumulators as doubles, stride 8
+      double *accb;                // LeastSquaresSums as doubles, stride 4
+      double *r_edge;
+    };
+
+    /// The Eq. 1 terms w n (x) T of both sides (ElementAccumulators::add_traction)
+    DEM_VECTOR_CLONES void traction_sums(const PairSumArrays &a, std::size_t m)
+    {
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        if (!in_lattice(a.stage[k]))
+          continue;
+        const double nx = a.nx[k], ny = a.ny[k];
+        const v4d n2 = {nx, nx, ny, ny};
+        {
+          const double sig = a.s1[k], tau = a.t1[k];
+          const double tx = sig * nx - tau * ny, ty = sig * ny + tau * nx;
+          add_block(a.acc + 8 * static_cast<std::size_t>(a.i[k]) + 4,
+                    a.wa[k] * n2 * v4d{tx, ty, tx, ty});
+        }
+        {
+          const double sig = a.s2[k], tau = a.t2[k];
+          const double tx = sig * nx - tau * ny, ty = sig * ny + tau * nx;
+          add_block(a.acc + 8 * static_cast<std::size_t>(a.j[k]) + 4,
+                    a.wb[k] * n2 * v4d{tx, ty, tx, ty});
+        }
+      }
+    }
+
+    /// The sums of kinematics_pass over each element's lattice pairs: the trace and
+    /// fabric terms, the pair-based trace A, the least-squares sums B = sum r (x) X,
+    /// and (trace closure) the trial tractions and r_edge
+    template <bool trace_closure>
+    DEM_VECTOR_CLONES void lattice_sums(const PairSumArrays &a, std::size_t m, std::uint8_t split)
+    {
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        if (!in_lattice(a.stage[k]))
+          continue;
+        const std::size_t ea = static_cast<std::size_t>(a.i[k]), eb = static_cast<std::size_t>(a.j[k]);
+        const double nx = a.nx[k], ny = a.ny[k], wa = a.wa[k], wb = a.wb[k], eps = a.eps[k];
+        if constexpr (trace_closure)
+        {
+          const v4d n2 = {nx, nx, ny, ny};
+          double tx = a.s1[k] * nx - a.t1[k] * ny, ty = a.s1[k] * ny + a.t1[k] * nx;
+          add_block(a.acc + 8 * ea + 4, wa * n2 * v4d{tx, ty, tx, ty});
+          tx = a.s2[k] * nx - a.t2[k] * ny, ty = a.s2[k] * ny + a.t2[k] * nx;
+          add_block(a.acc + 8 * eb + 4, wb * n2 * v4d{tx, ty, tx, ty});
+          // the trace the split's repair of side mismatch moves across a pair whose
+          // other end is not a split element (volume_closure_pass)
+          if (a.measure[eb] != split)
+            a.r_edge[ea] += wa * (a.s1[k] - a.sij[k] - eps);
+          if (a.measure[ea] != split)
+            a.r_edge[eb] += wb * (a.s2[k] - a.sji[k] - eps);
+        }
+        const v4d nn = {eps, nx * nx, nx * ny, ny * ny}; // A, then the fabric F
+        add_block(a.acc + 8 * ea, wa * nn);
+        add_block(a.acc + 8 * eb, wb * nn);
+        const double rx = a.rx[k], ry = a.ry[k], X = a.xref[k], Y = a.yref[k];
+        const v4d b = v4d{rx, rx, ry, ry} * v4d{X, Y, X, Y};
+        add_block(a.accb + 4 * ea, b);
+        add_block(a.accb + 4 * eb, b);
+      }
+    }
   } // namespace
 
   void System::kinematics_pass()
@@ -499,36 +592,38 @@ namespace dem
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
         }
       // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
-      for (std::size_t o = 0; o < m; ++o)
-      {
-        const std::size_t k = k0 + o;
-        if (!in_lattice(p.stage[k]))
-          continue;
-        const int a = p.i[k], b = p.j[k];
-        const double nxn = p.nx[k], nyn = p.ny[k];
-        const double wa = pw_a_[k], wb = pw_b_[k];
-        if (trace_closure)
-        {
-          acc_[a].add_traction(wa, nxn, nyn, s1c[o], t1c[o]);
-          acc_[b].add_traction(wb, nxn, nyn, s2c[o], t2c[o]);
-          // the trace the split's repair of side mismatch moves across a pair whose
-          // other end is not a split element (volume_closure_pass)
-          const std::uint8_t split = static_cast<std::uint8_t>(VolumeMeasure::split);
-          if (e.volume_measure[b] != split)
-            r_edge_[a] += wa * (s1c[o] - p.s_ij[k] - epsc[o]);
-          if (e.volume_measure[a] != split)
-            r_edge_[b] += wb * (s2c[o] - p.s_ji[k] - epsc[o]);
-        }
-        acc_[a].add_fabric(wa, nxn, nyn);
-        acc_[b].add_fabric(wb, nxn, nyn);
-        const double eps = epsc[o];
-        acc_[a].a += wa * eps;
-        acc_[b].a += wb * eps;
-        const double X = p.xref[k], Y = p.yref[k], rx = rxc[o], ry = ryc[o];
-        const double bxx = rx * X, bxy = rx * Y, byx = ry * X, byy = ry * Y;
-        acc_b_[a].bxx += bxx, acc_b_[a].bxy += bxy, acc_b_[a].byx += byx, acc_b_[a].byy += byy;
-        acc_b_[b].bxx += bxx, acc_b_[b].bxy += bxy, acc_b_[b].byx += byx, acc_b_[b].byy += byy;
-      }
+      const PairSumArrays sums{p.stage.data() + k0,
+                               p.i.data() + k0,
+                               p.j.data() + k0,
+                               p.nx.data() + k0,
+                               p.ny.data() + k0,
+                               pw_a_.data() + k0,
+                               pw_b_.data() + k0,
+                               s1c,
+                               t1c,
+                               s2c,
+                               t2c,
+                               epsc,
+                               rxc,
+                               ryc,
+                               p.xref.data() + k0,
+                               p.yref.data() + k0,
+                               p.s_ij.data() + k0,
+                               p.s_ji.data() + k0,
+                               e.volume_measure.data(),
+                               reinterpret_cast<double *>(acc_.data()),
+                               reinterpret_cast<double *>(acc_b_.data()),
+                               r_edge_.data()};
+      static_assert(sizeof(LeastSquaresSums) == 4 * sizeof(double) &&
+                        offsetof(LeastSquaresSums, bxx) == 0 &&
+                        offsetof(LeastSquaresSums, byy) == 3 * sizeof(double) &&
+                        offsetof(ElementAccumulators, a) == 0,
+                    "lattice_sums adds to the sums as blocks of four doubles");
+      const std::uint8_t split = static_cast<std::uint8_t>(VolumeMeasure::split);
+      if (trace_closure)
+        lattice_sums<true>(sums, m, split);
+      else
+        lattice_sums<false>(sums, m, split);
     }
   }
 
@@ -1038,34 +1133,6 @@ namespace dem
       }
     }
 
-    /// The products w n_a T_b of both sides' Eq. 1 terms (ElementAccumulators::
-    /// add_traction, the same operations) for np pairs, vectorized: the element sums
-    /// are then adds alone
-    struct TractionProducts
-    {
-      const double *nx, *ny, *wa, *wb, *sa, *sb, *ta, *tb; // pair arrays
-      double *axx, *axy, *ayx, *ayy, *bxx, *bxy, *byx, *byy; // the chunk's products
-    };
-    DEM_VECTOR_CLONES void traction_products(const TractionProducts &a, std::size_t np)
-    {
-      const double *__restrict nxv = a.nx, *__restrict nyv = a.ny, *__restrict wav = a.wa;
-      const double *__restrict wbv = a.wb, *__restrict sav = a.sa, *__restrict sbv = a.sb;
-      const double *__restrict tav = a.ta, *__restrict tbv = a.tb;
-      double *__restrict axx = a.axx, *__restrict axy = a.axy, *__restrict ayx = a.ayx;
-      double *__restrict ayy = a.ayy, *__restrict bxx = a.bxx, *__restrict bxy = a.bxy;
-      double *__restrict byx = a.byx, *__restrict byy = a.byy;
-#pragma GCC ivdep
-      for (std::size_t k = 0; k < np; ++k)
-      {
-        const double nx = nxv[k], ny = nyv[k];
-        const double txa = sav[k] * nx - tav[k] * ny, tya = sav[k] * ny + tav[k] * nx;
-        const double txb = sbv[k] * nx - tbv[k] * ny, tyb = sbv[k] * ny + tbv[k] * nx;
-        const double wxa = wav[k] * nx, wya = wav[k] * ny;
-        const double wxb = wbv[k] * nx, wyb = wbv[k] * ny;
-        axx[k] = wxa * txa, axy[k] = wxa * tya, ayx[k] = wya * txa, ayy[k] = wya * tya;
-        bxx[k] = wxb * txb, bxy[k] = wxb * tyb, byx[k] = wyb * txb, byy[k] = wyb * tyb;
-      }
-    }
   } // namespace
 
   void System::split_pass()
@@ -1075,13 +1142,10 @@ namespace dem
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
     const std::size_t np = p.size();
     const double two_g = 2.0 * mc_.G, D = mc_.D;
-    // in chunks of 256 pairs (2026-12-21): the split, the products of the element
-    // sums (vectorized, traction_products), and their adds in pair order, while the
-    // chunk's side values are in L1 (until then a second pass over all pairs read
-    // them again: cachegrind, tests/bench/RESULTS.md)
+    // in chunks of 256 pairs (2026-12-21): the split, then the element sums while the
+    // chunk's side values are in L1 (until then a second pass over all pairs read them
+    // again: cachegrind, tests/bench/RESULTS.md)
     constexpr std::size_t chunk = 256;
-    double axx[chunk], axy[chunk], ayx[chunk], ayy[chunk], bxx[chunk], bxy[chunk], byx[chunk],
-        byy[chunk];
     for (std::size_t k0 = 0; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
@@ -1092,22 +1156,29 @@ namespace dem
                                p.s_ji.data() + k0,  p.t_ij.data() + k0,  p.t_ji.data() + k0,
                                p.q_ij.data() + k0,  p.q_ji.data() + k0};
       split_pairs(arrays, m, two_g, D);
-      const TractionProducts t{p.nx.data() + k0,   p.ny.data() + k0,   pw_a_.data() + k0,
-                               pw_b_.data() + k0,  p.s_ij.data() + k0, p.s_ji.data() + k0,
-                               p.t_ij.data() + k0, p.t_ji.data() + k0, axx,
-                               axy,                ayx,                ayy,
-                               bxx,                bxy,                byx,
-                               byy};
-      traction_products(t, m);
-      for (std::size_t o = 0; o < m; ++o)
-      {
-        const std::size_t k = k0 + o;
-        if (!in_lattice(p.stage[k]))
-          continue;
-        ElementAccumulators &A = acc_[p.i[k]], &B = acc_[p.j[k]];
-        A.sxx += axx[o], A.sxy += axy[o], A.syx += ayx[o], A.syy += ayy[o];
-        B.sxx += bxx[o], B.sxy += bxy[o], B.syx += byx[o], B.syy += byy[o];
-      }
+      const PairSumArrays sums{p.stage.data() + k0,
+                               p.i.data() + k0,
+                               p.j.data() + k0,
+                               p.nx.data() + k0,
+                               p.ny.data() + k0,
+                               pw_a_.data() + k0,
+                               pw_b_.data() + k0,
+                               p.s_ij.data() + k0,
+                               p.t_ij.data() + k0,
+                               p.s_ji.data() + k0,
+                               p.t_ji.data() + k0,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               nullptr,
+                               reinterpret_cast<double *>(acc_.data()),
+                               nullptr,
+                               nullptr};
+      traction_sums(sums, m); // the j side: the same form
     }
   }
 
