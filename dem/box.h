@@ -27,15 +27,17 @@ namespace dem
       if (periodic_y)
         dy += dy > 0.5 * ly ? -ly : (dy < -0.5 * ly ? ly : 0.0);
     }
-    /// Into [0, lx) x [0, ly) along the periodic directions. A coordinate inside is
+    /// Into [0, lx) x [0, ly) along the periodic directions. A coordinate in (0, L) is
     /// left as it is (2026-12-21: the division and floor for every element and step
-    /// were 2 % of a lattice step's instructions; the floor form also sent a point
-    /// within an ulp below lx to -ulp)
+    /// were 39 of the 2,319 instructions of a lattice element-step, cachegrind).
+    /// Zeros still take the floor form, which turns -0 into +0 as it always did; the
+    /// one change: a point within an ulp below L stays, where the floor form sent it
+    /// to -ulp, outside the box.
     void wrap(double &x, double &y) const
     {
-      if (periodic_x && !(x >= 0.0 && x < lx))
+      if (periodic_x && !(x > 0.0 && x < lx))
         x -= lx * std::floor(x / lx);
-      if (periodic_y && !(y >= 0.0 && y < ly))
+      if (periodic_y && !(y > 0.0 && y < ly))
         y -= ly * std::floor(y / ly);
     }
   };

@@ -430,10 +430,11 @@ namespace dem
     // The element sums of the pair passes, four at a time (2026-12-21): the fields an
     // end's terms go to are contiguous (ElementAccumulators: a, fxx, fxy, fyy | sxx,
     // sxy, syx, syy; LeastSquaresSums: bxx, bxy, byx, byy), so each block of four
-    // products is one vector multiply and one vector add into the element. Every lane
-    // does the scalar operations of add_traction / add_fabric (products commute bit
-    // for bit) and each field gets its terms in pair order, so bit for bit; the scalar
-    // loops took 16 % of a lattice step's instructions (cachegrind, RESULTS.md).
+    // terms is one or two vector multiplies and one vector add into the element. Every
+    // lane does the scalar operations of add_traction / add_fabric (products commute
+    // bit for bit) and each field gets its terms in pair order, so bit for bit; the
+    // scalar loops took 13 % of a lattice element-step's instructions (kinematics 365
+    // -> 253 of 2,319, cachegrind, RESULTS.md 2026-12-21).
     typedef double v4d __attribute__((vector_size(32)));
     inline void add_block(double *to, v4d v) __attribute__((always_inline));
     inline void add_block(double *to, v4d v)
@@ -629,8 +630,9 @@ namespace dem
 
   // The rows psi_j = M^-1 phi_j of element k's metric fit (metric_ln_j), M = sum phi
   // phi^T, phi = (X^2, 2XY, Y^2) of its lattice pairs' reference vectors: cached, since
-  // they change only with the lattice (lattice_add and update_topology clear the
-  // cache), and laid out per element so that the fit reads them in one stream.
+  // they change only with the lattice (lattice_add, update_topology and a checkpoint's
+  // load clear the cache), in blocks shared by the elements whose rows are equal bit
+  // for bit (shape_offset; the fit reads them from the caches).
   // (Until 2026-12-13 the cache held M^-1 and the fit gathered each pair's reference
   // vector every step: ~560 instructions per element and step. The sums now run as
   // sum psi_j r_j^2 instead of M^-1 sum phi_j r_j^2, equal but for rounding.)
@@ -722,8 +724,19 @@ namespace dem
     h ^= len;
     const auto [first, last] = shape_index_.equal_range(h);
     for (auto it = first; it != last; ++it)
-      if (std::memcmp(&metric_shapes_[it->second], shape, len * sizeof(double)) == 0)
+      if (it->second + len <= metric_shapes_.size() &&
+          std::memcmp(&metric_shapes_[it->second], shape, len * sizeof(double)) == 0)
         return it->second;
+    // Links made and broken (welds carry their own reference vectors) add blocks that
+    // update_topology would drop only at the next contact rebuild: past one block of
+    // the largest size per element the table starts again, and every element
+    // computes its rows again when it next needs them (the same bits)
+    if (metric_shapes_.size() + len > 56 * metric_shape_.size() + 4096)
+    {
+      metric_shapes_.clear();
+      shape_index_.clear();
+      std::fill(metric_ok_.begin(), metric_ok_.end(), std::uint8_t{0});
+    }
     const auto offset = static_cast<std::uint32_t>(metric_shapes_.size());
     metric_shapes_.insert(metric_shapes_.end(), shape, shape + len);
     shape_index_.emplace(h, offset);

@@ -1,7 +1,8 @@
 // System::save / load (checkpoint.h): everything a step reads that an earlier
 // step wrote. The scratch arrays that every step overwrites before reading are
 // saved too: cheaper to keep than to prove each one dead, and a restart then
-// starts from the very bytes the uninterrupted run had (Restart.* tests).
+// starts from the very bytes the uninterrupted run had (Restart.* tests); the
+// metric fits' cached rows alone are computed again, to the same bits (load).
 #include "system.h"
 
 #include <sstream>
