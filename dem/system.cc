@@ -461,6 +461,17 @@ namespace dem
       double *r_edge;
     };
 
+    /// The pair arrays both sums read, from pair k0 (the rest null)
+    PairSumArrays pair_sum_arrays(const Pairs &p, const std::vector<double> &pw_a,
+                                  const std::vector<double> &pw_b, std::size_t k0)
+    {
+      PairSumArrays a{};
+      a.stage = p.stage.data() + k0, a.i = p.i.data() + k0, a.j = p.j.data() + k0;
+      a.nx = p.nx.data() + k0, a.ny = p.ny.data() + k0;
+      a.wa = pw_a.data() + k0, a.wb = pw_b.data() + k0;
+      return a;
+    }
+
     /// The Eq. 1 terms w n (x) T of both sides (ElementAccumulators::add_traction)
     DEM_VECTOR_CLONES void traction_sums(const PairSumArrays &a, std::size_t m)
     {
@@ -593,28 +604,15 @@ namespace dem
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
         }
       // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
-      const PairSumArrays sums{p.stage.data() + k0,
-                               p.i.data() + k0,
-                               p.j.data() + k0,
-                               p.nx.data() + k0,
-                               p.ny.data() + k0,
-                               pw_a_.data() + k0,
-                               pw_b_.data() + k0,
-                               s1c,
-                               t1c,
-                               s2c,
-                               t2c,
-                               epsc,
-                               rxc,
-                               ryc,
-                               p.xref.data() + k0,
-                               p.yref.data() + k0,
-                               p.s_ij.data() + k0,
-                               p.s_ji.data() + k0,
-                               e.volume_measure.data(),
-                               reinterpret_cast<double *>(acc_.data()),
-                               reinterpret_cast<double *>(acc_b_.data()),
-                               r_edge_.data()};
+      PairSumArrays sums = pair_sum_arrays(p, pw_a_, pw_b_, k0);
+      sums.s1 = s1c, sums.t1 = t1c, sums.s2 = s2c, sums.t2 = t2c;
+      sums.eps = epsc, sums.rx = rxc, sums.ry = ryc;
+      sums.xref = p.xref.data() + k0, sums.yref = p.yref.data() + k0;
+      sums.sij = p.s_ij.data() + k0, sums.sji = p.s_ji.data() + k0;
+      sums.measure = e.volume_measure.data();
+      sums.acc = reinterpret_cast<double *>(acc_.data());
+      sums.accb = reinterpret_cast<double *>(acc_b_.data());
+      sums.r_edge = r_edge_.data();
       static_assert(sizeof(LeastSquaresSums) == 4 * sizeof(double) &&
                         offsetof(LeastSquaresSums, bxx) == 0 &&
                         offsetof(LeastSquaresSums, byy) == 3 * sizeof(double) &&
@@ -1169,29 +1167,11 @@ namespace dem
                                p.s_ji.data() + k0,  p.t_ij.data() + k0,  p.t_ji.data() + k0,
                                p.q_ij.data() + k0,  p.q_ji.data() + k0};
       split_pairs(arrays, m, two_g, D);
-      const PairSumArrays sums{p.stage.data() + k0,
-                               p.i.data() + k0,
-                               p.j.data() + k0,
-                               p.nx.data() + k0,
-                               p.ny.data() + k0,
-                               pw_a_.data() + k0,
-                               pw_b_.data() + k0,
-                               p.s_ij.data() + k0,
-                               p.t_ij.data() + k0,
-                               p.s_ji.data() + k0,
-                               p.t_ji.data() + k0,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               nullptr,
-                               reinterpret_cast<double *>(acc_.data()),
-                               nullptr,
-                               nullptr};
-      traction_sums(sums, m); // the j side: the same form
+      PairSumArrays sums = pair_sum_arrays(p, pw_a_, pw_b_, k0);
+      sums.s1 = p.s_ij.data() + k0, sums.t1 = p.t_ij.data() + k0; // the j side: the same form
+      sums.s2 = p.s_ji.data() + k0, sums.t2 = p.t_ji.data() + k0;
+      sums.acc = reinterpret_cast<double *>(acc_.data());
+      traction_sums(sums, m);
     }
   }
 
