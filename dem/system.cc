@@ -729,7 +729,8 @@ namespace dem
     // update_topology would drop only at the next contact rebuild: past one block of
     // the largest size per element the table starts again, and every element
     // computes its rows again when it next needs them (the same bits)
-    if (metric_shapes_.size() + len > 56 * metric_shape_.size() + 4096)
+    if (metric_shapes_.size() + len >
+        metric_table_per_element * metric_shape_.size() + metric_table_slack)
     {
       metric_shapes_.clear();
       shape_index_.clear();

@@ -163,6 +163,10 @@ namespace dem
 
     /// One velocity-Verlet step.
     void step();
+    /// Room of the table of metric-fit rows that equal elements share (shape_offset),
+    /// in doubles per element plus a constant: past it the table starts again and the
+    /// elements compute their rows anew, to the same bits. Tests set both to 0.
+    std::size_t metric_table_per_element = 56, metric_table_slack = 4096;
     /// Rebuilds the contact list now: call it after moving elements other than by
     /// step() (step() bounds the displacements by the drifts it makes).
     void refresh_contacts()
