@@ -235,8 +235,6 @@ namespace dem
       v->assign(n, 0.0);
     nlinked_.assign(n, 0);
     fabric_class_.assign(n, 0);
-    metric_ok_.assign(n, 0);
-    metric_n_.assign(n, 0);
     fresh_metric_.resize(n, 0);
     elem_pair_start_.assign(n + 1, 0);
     for (std::size_t k = 0; k < np; ++k)
@@ -245,9 +243,7 @@ namespace dem
       elem_pair_start_[k + 1] += elem_pair_start_[k];
     elem_pairs_.assign(elem_pair_start_[n], 0);
     metric_slots_.assign(elem_pair_start_[n], MetricSlot{});
-    metric_shape_.assign(n, 0);
-    metric_shapes_.clear();
-    shape_index_.clear();
+    clear_metric_cache();
     {
       std::vector<std::size_t> fill(elem_pair_start_.begin(), elem_pair_start_.end() - 1);
       for (std::size_t k = 0; k < np; ++k)
@@ -640,9 +636,9 @@ namespace dem
     // the element's lattice pairs into its slots (room for all its pairs), phi first
     MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
     constexpr std::size_t max_slots = 32; // (a fit with more is not attempted)
-    // psi0, psi1, psi2, 1 / w of each slot; for six slots then the same by rows,
-    // padded to eight with zeros (metric_fit<6>)
-    double shape[4 * max_slots + 32];
+    // psi0, psi1, psi2, 1 / w of each slot; for six slots then the same by rows
+    // (metric_fit<6>)
+    double shape[4 * max_slots + 24];
     std::size_t count = 0;
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
@@ -693,11 +689,10 @@ namespace dem
     if (count == 6)
     {
       double *rows = shape + 24;
-      std::fill_n(rows, 32, 0.0);
       for (std::size_t o = 0; o < 6; ++o)
         for (std::size_t u = 0; u < 4; ++u)
-          rows[8 * u + o] = shape[4 * o + u];
-      len += 32;
+          rows[6 * u + o] = shape[4 * o + u];
+      len += 24;
     }
     metric_shape_[k] = shape_offset(shape, len);
     metric_n_[k] = static_cast<std::uint8_t>(count);
@@ -726,20 +721,29 @@ namespace dem
           std::memcmp(&metric_shapes_[it->second], shape, len * sizeof(double)) == 0)
         return it->second;
     // Links made and broken (welds carry their own reference vectors) add blocks that
-    // update_topology would drop only at the next contact rebuild: past one block of
-    // the largest size per element the table starts again, and every element
-    // computes its rows again when it next needs them (the same bits)
+    // update_topology would drop only at the next contact rebuild: past the room of
+    // one six-slot block per element the table starts again (metric_inverse sets
+    // element k's flags after this)
     if (metric_shapes_.size() + len >
         metric_table_per_element * metric_shape_.size() + metric_table_slack)
-    {
-      metric_shapes_.clear();
-      shape_index_.clear();
-      std::fill(metric_ok_.begin(), metric_ok_.end(), std::uint8_t{0});
-    }
+      clear_metric_cache();
     const auto offset = static_cast<std::uint32_t>(metric_shapes_.size());
     metric_shapes_.insert(metric_shapes_.end(), shape, shape + len);
     shape_index_.emplace(h, offset);
     return offset;
+  }
+
+  // Drops the metric fits' cached rows (every element's flags and the shared table):
+  // each element computes its rows again when it next needs them (metric_inverse),
+  // from the same reference vectors, to the same bits. metric_slots_ keeps its size.
+  void System::clear_metric_cache()
+  {
+    const std::size_t n = e.size();
+    metric_ok_.assign(n, 0);
+    metric_n_.assign(n, 0);
+    metric_shape_.assign(n, 0);
+    metric_shapes_.clear();
+    shape_index_.clear();
   }
 
   // Volume ratio of element k from its own linked pair lengths: the metric C of an
@@ -815,8 +819,8 @@ namespace dem
       for (std::size_t h = 0; h < 6; h += 2)
       {
         v2d r2, p0, p1, p2, iw;
-        load(r2, r2s + h), load(p0, rows + h), load(p1, rows + 8 + h);
-        load(p2, rows + 16 + h), load(iw, rows + 24 + h);
+        load(r2, r2s + h), load(p0, rows + h), load(p1, rows + 6 + h);
+        load(p2, rows + 12 + h), load(iw, rows + 18 + h);
         const v2d beta = r2 * ((g[0] * p0 + g[1] * p1) + g[2] * p2) * iw;
         std::memcpy(betas + h, &beta, sizeof beta);
         ok &= (beta >= 0.0) & (beta <= 4.0);
@@ -1144,7 +1148,6 @@ namespace dem
         dva[k] = 0.0, dvb[k] = 0.0;
       }
     }
-
   } // namespace
 
   void System::split_pass()

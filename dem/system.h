@@ -166,7 +166,7 @@ namespace dem
     /// Room of the table of metric-fit rows that equal elements share (shape_offset),
     /// in doubles per element plus a constant: past it the table starts again and the
     /// elements compute their rows anew, to the same bits. Tests set both to 0.
-    std::size_t metric_table_per_element = 56, metric_table_slack = 4096;
+    std::size_t metric_table_per_element = 48, metric_table_slack = 4096;
     /// Rebuilds the contact list now: call it after moving elements other than by
     /// step() (step() bounds the displacements by the drifts it makes).
     void refresh_contacts()
@@ -359,6 +359,7 @@ namespace dem
     std::vector<std::uint32_t> metric_shape_; // each element's block in metric_shapes_
     std::unordered_multimap<std::uint64_t, std::uint32_t> shape_index_; // hash -> block
     std::uint32_t shape_offset(const double *shape, std::size_t len);
+    void clear_metric_cache();
     std::vector<std::uint8_t> metric_n_;   // lattice pairs of each element's fit
     std::vector<std::uint8_t> metric_ok_; // 0: metric_slots_ to compute, 1: valid, 2: degenerate
     Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)

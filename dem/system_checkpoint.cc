@@ -2,7 +2,8 @@
 // step wrote. The scratch arrays that every step overwrites before reading are
 // saved too: cheaper to keep than to prove each one dead, and a restart then
 // starts from the very bytes the uninterrupted run had (Restart.* tests); the
-// metric fits' cached rows alone are computed again, to the same bits (load).
+// metric fits' cached slots and rows alone are computed again, to the same bits
+// (load).
 #include "system.h"
 
 #include <sstream>
@@ -51,7 +52,7 @@ namespace dem
     ar(fab_f_), ar(rxx_), ar(rxy_), ar(ryy_), ar(gxx_), ar(gxy_), ar(gyy_);
     ar(dsm_), ar(dpu_), ar(map_a_), ar(map_b_), ar(jr_), ar(p_trial_), ar(u_trial_), ar(p_map_);
     ar(lat_tr_), ar(lat_f_), ar(lat_trace_), ar(pw_a_), ar(pw_b_), ar(pc_), ar(beta_a_), ar(beta_b_);
-    ar(dvb_a_), ar(dvb_b_), ar(r_edge_), ar(metric_slots_), ar(metric_n_), ar(metric_ok_);
+    ar(dvb_a_), ar(dvb_b_), ar(r_edge_);
     ar(elem_pair_start_), ar(elem_pairs_), ar(mixed_pairs_);
     ar(tsxx_), ar(tsyy_), ar(tsxy_), ar(tszz_), ar(nlinked_), ar(fresh_metric_);
     ar(fabric_class_);
@@ -66,13 +67,9 @@ namespace dem
   void System::load(CheckpointReader &r)
   {
     checkpoint(r);
-    // the metric fits' rows are not archived: computed again when first needed, from
-    // the same reference vectors, to the same bits (metric_inverse)
-    const std::size_t n = e.size();
-    metric_ok_.assign(n, 0);
-    metric_n_.assign(n, 0);
-    metric_shape_.assign(n, 0);
-    metric_shapes_.clear();
-    shape_index_.clear();
+    // the metric fits' slots and rows are not archived: computed again when first
+    // needed, to the same bits (clear_metric_cache)
+    metric_slots_.assign(elem_pair_start_.empty() ? 0 : elem_pair_start_.back(), MetricSlot{});
+    clear_metric_cache();
   }
 } // namespace dem
