@@ -58,6 +58,51 @@ namespace dem
       return std::sqrt(1.5 * (a * a + b * b + z * z + 2.0 * sxy * sxy));
     }
 
+    /// System::pair_spring_energy from its operands (the same operations in the same
+    /// order): va, vb the ends' reference volumes, ba, bb the beta weights
+    inline double spring_energy(double qa, double qb, double ba, double bb, double va, double vb,
+                                double pwa, double pwb, double G, double sa, double sb, double ta,
+                                double tb, double pa, double pb, double ua, double ub)
+    {
+      const double pbar = (qa * ba * pa + qb * bb * pb + (qa * ua + qb * ub)) / (qa + qb);
+      const double da = sa - pbar, db = sb - pbar;
+      return (va * pwa * (da * da + ta * ta) + vb * pwb * (db * db + tb * tb)) / (4.0 * G);
+    }
+
+    /// x where the mask m is all ones, y where it is 0: a select by bits, exact, which
+    /// GCC 12 vectorizes for AVX2 and SSE2 (a ?: of doubles there is control flow)
+    inline double pick(std::uint64_t m, double x, double y)
+    {
+      std::uint64_t bx, by;
+      std::memcpy(&bx, &x, sizeof x);
+      std::memcpy(&by, &y, sizeof y);
+      const std::uint64_t r = (bx & m) | (by & ~m);
+      double v;
+      std::memcpy(&v, &r, sizeof v);
+      return v;
+    }
+    /// the mask of pick: all ones where c holds
+    inline std::uint64_t mask_of(bool c) { return -static_cast<std::uint64_t>(c); }
+
+    /// The sides of one end under its return map and their plastic work: the
+    /// arithmetic of System::correct_side (shift on) for a mapped end; sig, tau and
+    /// dw stay (dw 0) where the mask m is 0
+    inline void map_side(std::uint64_t m, double A, double B, double nx, double ny, double tsxx,
+                         double tsxy, double tsyy, double tszz, double sxx, double sxy,
+                         double syy, double szz, double sy, double G, double &sig, double &tau,
+                         double &dw)
+    {
+      const double ttt = tsxx * ny * ny - 2.0 * tsxy * nx * ny + tsyy * nx * nx;
+      const double tc = sxx * ny * ny - 2.0 * sxy * nx * ny + syy * nx * nx;
+      const double s1 = A + B * sig, t1 = B * tau;
+      const double dep = (von_mises(sig, ttt, tau, tszz) - von_mises(s1, tc, t1, szz)) / (3.0 * G);
+      const double w = sy * pick(mask_of(dep < 0.0), 0.0, dep); // std::max(dep, 0.0)
+      dw = pick(m, w, 0.0);
+      sig = pick(m, s1, sig);
+      tau = pick(m, t1, tau);
+    }
+
+
     /// Force sigma n + tau t of a pair (areas included; on its j end, the opposite on
     /// its i end), its torque factor tq (the ends' torques are q tq), and with damping
     /// the pair damping at cd on the relative velocity rv (the tangential part, rv_t
@@ -178,7 +223,7 @@ namespace dem
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
     acc_b_.assign(n, LeastSquaresSums{});
-    for (Vec *v : {&jr_, &p_trial_, &u_trial_, &p_map_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
+    for (Vec *v : {&jr_, &p_trial_, &u_trial_, &p_map_, &sy_map_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
     mapped_.assign(n, 0);
@@ -838,18 +883,30 @@ namespace dem
           return false;
         betas[o] = beta;
       }
-    auto side = [&](Vec &a, Vec &b, std::size_t o) -> double & { return (slot[o].second ? b : a)[slot[o].pair]; };
+    set_metric_weights(k, nb, betas);
+    return true;
+  }
+
+  // The fit's weights beta of element k's nb slots go to its sides, with P dbeta
+  // (dvb_a_, dvb_b_) for split_pairs; where they go live (fresh_metric_), the
+  // re-measured spring energy is booked instead.
+  void System::set_metric_weights(std::size_t k, std::size_t nb, const double *betas)
+  {
+    const MetricSlot *slot = &metric_slots_[elem_pair_start_[k]];
+    double *const ba = beta_a_.data(), *const bb = beta_b_.data();
+    double *const da = dvb_a_.data(), *const db = dvb_b_.data();
     if (fresh_metric_[k])
     {
       // the weights go live: book the re-measured spring energy
       for (std::size_t o = 0; o < nb; ++o)
       {
-        const double e0 = stored_pair_energy(slot[o].pair);
-        side(beta_a_, beta_b_, o) = betas[o];
-        energy.remeasure += e0 - stored_pair_energy(slot[o].pair);
-        side(dvb_a_, dvb_b_, o) = 0.0;
+        const std::size_t pk = slot[o].pair;
+        const double e0 = stored_pair_energy(pk);
+        (slot[o].second ? bb : ba)[pk] = betas[o];
+        energy.remeasure += e0 - stored_pair_energy(pk);
+        (slot[o].second ? db : da)[pk] = 0.0;
       }
-      return true;
+      return;
     }
     // the side keeps carrying beta P (total form, 2026-12-13): the D terms of a side
     // are then P dlnJ/d eps_j, the gradient of the potential in lnJ. With beta dP
@@ -858,11 +915,11 @@ namespace dem
     const double P = e.p_side[k];
     for (std::size_t o = 0; o < nb; ++o)
     {
-      double &beta = side(beta_a_, beta_b_, o);
-      side(dvb_a_, dvb_b_, o) = P * (betas[o] - beta);
+      const std::size_t pk = slot[o].pair;
+      double &beta = (slot[o].second ? bb : ba)[pk];
+      (slot[o].second ? db : da)[pk] = P * (betas[o] - beta);
       beta = betas[o];
     }
-    return true;
   }
 
   // Mean-stress increment of the pair law (DESIGN.md 3.3, "geomF" family; what
@@ -1331,6 +1388,7 @@ namespace dem
         // continuum value (lambda / K) sigma_m
         const double p0 = e.p_side[k], u = e.p_uni[k];
         p_trial_[k] = p0, u_trial_[k] = u; // P and U before the return
+        sy_map_[k] = curve_.stress(ep);    // what correct_side computes from e.eps_p
         // elements not measured by the least-squares fit of a full neighbourhood
         // (free faces, corners, debris) re-anchor too in plane strain: their
         // measures are not affine under non-affine plastic flow, and keeping P let
@@ -1525,13 +1583,36 @@ namespace dem
     const double a = shift ? map_a_[el] : 0.0, b = map_b_[el];
     if (a == 0.0 && b == 1.0)
       return 0.0;
-    const double ttt = tsxx_[el] * ny * ny - 2.0 * tsxy_[el] * nx * ny + tsyy_[el] * nx * nx;
-    const double tc = e.sxx[el] * ny * ny - 2.0 * e.sxy[el] * nx * ny + e.syy[el] * nx * nx;
-    const double s1 = a + b * sig, t1 = b * tau;
-    const double dep =
-        (von_mises(sig, ttt, tau, tszz_[el]) - von_mises(s1, tc, t1, e.szz[el])) / (3.0 * mc_.G);
-    sig = s1, tau = t1;
-    return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
+    double dw;
+    map_side(mask_of(true), a, b, nx, ny, tsxx_[el], tsxy_[el], tsyy_[el], tszz_[el], e.sxx[el],
+             e.sxy[el], e.syy[el], e.szz[el], curve_.stress(e.eps_p[el]), mc_.G, sig, tau, dw);
+    return dw;
+  }
+
+  void System::scalar_side_map(std::size_t k, double &sa, double &sb, double &ta, double &tb,
+                               double &dwa, double &dwb, double &plc) const
+  {
+    const int a = p.i[k], b = p.j[k];
+    const double nx = p.nx[k], ny = p.ny[k];
+    sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
+    const double pta = mapped_[a] ? p_trial_[a] : e.p_side[a];
+    const double ptb = mapped_[b] ? p_trial_[b] : e.p_side[b];
+    const double uta = mapped_[a] ? u_trial_[a] : e.p_uni[a];
+    const double utb = mapped_[b] ? u_trial_[b] : e.p_uni[b];
+    const double pma = mapped_[a] ? p_map_[a] : e.p_side[a];
+    const double pmb = mapped_[b] ? p_map_[b] : e.p_side[b];
+    const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, pta, ptb, uta, utb);
+    const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
+    dwa = correct_side(a, nx, ny, sa, ta);
+    dwb = correct_side(b, nx, ny, sb, tb);
+    const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
+    const double ds = sa - sb, dt = ta - tb;
+    plc = pair_j(k) *
+          (spring0 -
+           pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b], e.p_uni[a], e.p_uni[b]) -
+           pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb, pta - pma, ptb - pmb, 0.0,
+                              0.0) +
+           aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
   }
 
   // Force sigma n + tau t (areas included) on j and its opposite on i, torques with
@@ -1618,29 +1699,109 @@ namespace dem
         tqa[k] = qij[k] * tq, tqb[k] = qji[k] * tq;
       }
     }
+
+    /// Inputs and outputs of map_sides: a list of n linked pairs (k, offsets into the
+    /// pair arrays; ea, eb their ends; ma, mb 1 where that end's map is not the
+    /// identity), the pair arrays, the element arrays, and the results by list position
+    struct MapSideArrays
+    {
+      const std::int32_t *k, *ea, *eb;
+      const std::uint64_t *ma, *mb; // masks of pick
+      const double *nx, *ny, *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji, *beta_a, *beta_b, *pw_a,
+          *pw_b;
+      const double *map_a, *map_b, *tsxx, *tsxy, *tsyy, *tszz, *sxx, *sxy, *syy, *szz, *sy_map;
+      const double *p_trial, *u_trial, *p_map, *p_side, *p_uni, *volume0, *jr, *radius;
+      double *sa, *sb, *ta, *tb, *dwa, *dwb, *plc;
+    };
+
+    /// Step 1 of correction_force_pass on the listed pairs (at least one end mapped):
+    /// the sides under the ends' maps, the plastic work of each side, and the energy
+    /// the maps dissipate in the pair's springs (plc), with no scatter and no branch,
+    /// so that it vectorizes (2026-12-21; until then a scalar loop over the pairs with
+    /// correct_side and pair_spring_energy inlined). The same operations in the same
+    /// order as that loop, so bit for bit: an end whose map is the identity computes
+    /// its correction too, and keeps its sides and a zero work (correct_side's early
+    /// return), by a select.
+    template <bool current_areas>
+    DEM_VECTOR_CLONES void map_sides(const MapSideArrays &a, std::size_t n, double G)
+    {
+      const std::int32_t *__restrict kl = a.k, *__restrict eal = a.ea, *__restrict ebl = a.eb;
+#pragma GCC ivdep
+      for (std::size_t o = 0; o < n; ++o)
+      {
+        const std::size_t k = static_cast<std::size_t>(kl[o]);
+        const std::size_t ea = static_cast<std::size_t>(eal[o]), eb = static_cast<std::size_t>(ebl[o]);
+        const std::uint64_t ma = a.ma[o], mb = a.mb[o];
+        const double nx = a.nx[k], ny = a.ny[k];
+        const double qa = a.q_ij[k], qb = a.q_ji[k], ba = a.beta_a[k], bb = a.beta_b[k];
+        const double va = a.volume0[ea], vb = a.volume0[eb], pwa = a.pw_a[k], pwb = a.pw_b[k];
+        double sa = a.s_ij[k], sb = a.s_ji[k], ta = a.t_ij[k], tb = a.t_ji[k];
+        // P and U before the return and P after the map: an end whose map is the
+        // identity kept its own
+        const double psa = a.p_side[ea], psb = a.p_side[eb], pua = a.p_uni[ea], pub = a.p_uni[eb];
+        const double ptrial_a = a.p_trial[ea], ptrial_b = a.p_trial[eb];
+        const double utrial_a = a.u_trial[ea], utrial_b = a.u_trial[eb];
+        const double pmap_a = a.p_map[ea], pmap_b = a.p_map[eb];
+        const double pta = pick(ma, ptrial_a, psa), ptb = pick(mb, ptrial_b, psb);
+        const double uta = pick(ma, utrial_a, pua), utb = pick(mb, utrial_b, pub);
+        const double pma = pick(ma, pmap_a, psa), pmb = pick(mb, pmap_b, psb);
+        const double spring0 =
+            spring_energy(qa, qb, ba, bb, va, vb, pwa, pwb, G, sa, sb, ta, tb, pta, ptb, uta, utb);
+        const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
+        double dwa, dwb;
+        map_side(ma, a.map_a[ea], a.map_b[ea], nx, ny, a.tsxx[ea], a.tsxy[ea], a.tsyy[ea],
+                 a.tszz[ea], a.sxx[ea], a.sxy[ea], a.syy[ea], a.szz[ea], a.sy_map[ea], G, sa, ta,
+                 dwa);
+        map_side(mb, a.map_a[eb], a.map_b[eb], nx, ny, a.tsxx[eb], a.tsxy[eb], a.tsyy[eb],
+                 a.tszz[eb], a.sxx[eb], a.sxy[eb], a.syy[eb], a.szz[eb], a.sy_map[eb], G, sb, tb,
+                 dwb);
+        const double aa = va * pwa, ab = vb * pwb;
+        const double ds = sa - sb, dt = ta - tb;
+        double pj = 1.0; // System::pair_j
+        if constexpr (current_areas)
+          pj = (a.jr[ea] * qb + a.jr[eb] * qa) / (a.radius[ea] * qb + a.radius[eb] * qa);
+        // (correction_force_pass says what each term is)
+        a.plc[o] =
+            pj * (spring0 -
+                  spring_energy(qa, qb, ba, bb, va, vb, pwa, pwb, G, sa, sb, ta, tb, psa, psb, pua,
+                                pub) -
+                  spring_energy(qa, qb, ba, bb, va, vb, pwa, pwb, G, sa0 - sa, sb0 - sb, ta0 - ta,
+                                tb0 - tb, pta - pma, ptb - pmb, 0.0, 0.0) +
+                  aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * G));
+        a.sa[o] = sa, a.sb[o] = sb, a.ta[o] = ta, a.tb[o] = tb;
+        a.dwa[o] = dwa, a.dwb[o] = dwb;
+      }
+    }
   } // namespace
 
   // Per chunk of pairs: (1) the return maps on the sides of the mapped linked pairs,
-  // (2) the forces of all pairs of the chunk, vectorized (pair_forces; only the linked
-  // ones are used), (3) in pair order, as one loop did: the forces and the energies
-  // of the linked pairs, and the other pairs (contacts, welding and breaking pairs,
-  // interaction.cc), so every sum is added in the order it was before.
-  // (flatten: pair_spring_energy, correct_side, face_area and pair_j inlined, so that
-  // the three spring energies of a mapped pair share their loads; callgrind
-  // bench_dem_lattice 96 20: -4 % instructions, bit for bit)
+  // vectorized over a list of them (map_sides), (2) the forces of all pairs of the
+  // chunk, vectorized (pair_forces; only the linked ones are used), (3) in pair order,
+  // as one loop did: the forces and the energies of the linked pairs, and the other
+  // pairs (contacts, welding and breaking pairs, interaction.cc), so every sum is
+  // added in the order it was before.
+  // (flatten: the helpers of the scalar parts inlined; callgrind bench_dem_lattice 96
+  // 20, when step 1 was scalar: -4 % instructions, bit for bit)
   __attribute__((flatten)) void System::correction_force_pass()
   {
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
     const bool areas = current_areas(), damping = prm.damping_ratio > 0.0;
-    // 2 kB of flags and 7 x 2 kB of forces and energies on the stack, in L1
+    // 2 kB of flags, 16 x 2 kB of forces, energies and the mapped pairs' sides on the
+    // stack, in L1
     constexpr std::size_t chunk = 256;
     std::uint8_t kind[chunk]; // 0 other, 1 linked, 2 linked and mapped, 3 ... and breaking
     double fxc[chunk], fyc[chunk], tqac[chunk], tqbc[chunk], dwc[chunk], plc[chunk];
+    std::int32_t mk[chunk], mea[chunk], meb[chunk]; // the mapped pairs: offset, ends
+    std::uint64_t mma[chunk], mmb[chunk];
+    double msa[chunk], msb[chunk], mta[chunk], mtb[chunk];
+    double mwa[chunk], mwb[chunk], mplc[chunk];
+    const double G = mc_.G;
     for (std::size_t k0 = 0; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
-      // 1. the mapped linked pairs' sides
+      // 1. the mapped linked pairs' sides: listed, mapped (map_sides), written back
+      std::size_t nm = 0;
       for (std::size_t o = 0; o < m; ++o)
       {
         const std::size_t k = k0 + o;
@@ -1653,31 +1814,39 @@ namespace dem
         // most pairs in most steps have the identity map at both ends: their sides stay
         // as they are, with no plastic work (correct_side would add +0 to the
         // non-negative w), and only the force is left
+        kind[o] = 1;
         if (!(mapped_[a] | mapped_[b]))
-        {
-          kind[o] = 1;
           continue;
-        }
-        const double nx = p.nx[k], ny = p.ny[k];
-        double sa = p.s_ij[k], sb = p.s_ji[k], ta = p.t_ij[k], tb = p.t_ji[k];
-        // P and U before the return and P after the map: an end whose map is the
-        // identity kept its own
-        const double pta = mapped_[a] ? p_trial_[a] : e.p_side[a];
-        const double ptb = mapped_[b] ? p_trial_[b] : e.p_side[b];
-        const double uta = mapped_[a] ? u_trial_[a] : e.p_uni[a];
-        const double utb = mapped_[b] ? u_trial_[b] : e.p_uni[b];
-        const double pma = mapped_[a] ? p_map_[a] : e.p_side[a];
-        const double pmb = mapped_[b] ? p_map_[b] : e.p_side[b];
-        const double spring0 = pair_spring_energy(k, sa, sb, ta, tb, pta, ptb, uta, utb);
-        const double sa0 = sa, sb0 = sb, ta0 = ta, tb0 = tb;
-        p.w_ij[k] += correct_side(a, nx, ny, sa, ta);
-        p.w_ji[k] += correct_side(b, nx, ny, sb, tb);
+        mk[nm] = static_cast<std::int32_t>(o), mea[nm] = a, meb[nm] = b;
+        mma[nm] = mask_of(mapped_[a]), mmb[nm] = mask_of(mapped_[b]);
+        ++nm;
+      }
+      if (nm > 0 && !scalar_side_maps)
+      {
+        const MapSideArrays ms{mk, mea, meb, mma, mmb,
+                               p.nx.data() + k0, p.ny.data() + k0, p.s_ij.data() + k0,
+                               p.s_ji.data() + k0, p.t_ij.data() + k0, p.t_ji.data() + k0,
+                               p.q_ij.data() + k0, p.q_ji.data() + k0, beta_a_.data() + k0,
+                               beta_b_.data() + k0, pw_a_.data() + k0, pw_b_.data() + k0,
+                               map_a_.data(), map_b_.data(), tsxx_.data(), tsxy_.data(),
+                               tsyy_.data(), tszz_.data(), e.sxx.data(), e.sxy.data(),
+                               e.syy.data(), e.szz.data(), sy_map_.data(), p_trial_.data(),
+                               u_trial_.data(), p_map_.data(), e.p_side.data(), e.p_uni.data(),
+                               e.volume0.data(), jr_.data(), e.radius.data(),
+                               msa, msb, mta, mtb, mwa, mwb, mplc};
+        areas ? map_sides<true>(ms, nm, G) : map_sides<false>(ms, nm, G);
+      }
+      for (std::size_t q = 0; q < nm; ++q)
+      {
+        const std::size_t o = static_cast<std::size_t>(mk[q]), k = k0 + o;
+        if (scalar_side_maps)
+          scalar_side_map(k, msa[q], msb[q], mta[q], mtb[q], mwa[q], mwb[q], mplc[q]);
+        p.w_ij[k] += mwa[q];
+        p.w_ji[k] += mwb[q];
         // dissipation: the springs' share of the energy the returns release, and the
         // energy the next split will remove by equalising the two sides (Newton's
         // third law for the new totals: springs in series brought to one stress at
         // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
-        const double aa = e.volume0[a] * pw_a_[k], ab = e.volume0[b] * pw_b_[k];
-        const double ds = sa - sb, dt = ta - tb;
         // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
         // correction itself: the drop alone counts the trial overshoot (first order in
         // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
@@ -1690,25 +1859,18 @@ namespace dem
         // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
         // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
         // at 2.28 % without and 0.30 % with it (5.24 % before either change).
+        // The correction's own energy is the map's change of the sides and of P
+        // (p_map_), not the re-anchor of P and U. A re-anchor is a re-measure of
+        // the volumetric part, not the trial's overshoot; taken as a correction it
+        // dropped 7.6e-12 J in one step of the plane-stress weld shear, where an
+        // element that had been elastic since the slide yielded again with P + U
+        // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of the work; the
+        // collision 1.3 % -> 0.57 %).
         // (all per reference volume, times the J of the pair's forces; added to
         // energy.plastic in step 3, in pair order)
-        plc[o] =
-            pair_j(k) * (spring0 -
-                         pair_spring_energy(k, sa, sb, ta, tb, e.p_side[a], e.p_side[b], e.p_uni[a],
-                                            e.p_uni[b]) -
-                         // the correction's own energy: the map's change of the sides
-                         // and of P (p_map_), not the re-anchor of P and U. A re-anchor
-                         // is a re-measure of the volumetric part, not the trial's
-                         // overshoot; taken as a correction it dropped 7.6e-12 J in one
-                         // step of the plane-stress weld shear, where an element that
-                         // had been elastic since the slide yielded again with P + U
-                         // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of
-                         // the work; the collision 1.3 % -> 0.57 %)
-                         pair_spring_energy(k, sa0 - sa, sb0 - sb, ta0 - ta, tb0 - tb,
-                                            pta - pma, ptb - pmb,
-                                            0.0, 0.0) +
-                         aa * ab / (aa + ab) * (ds * ds + dt * dt) / (4.0 * mc_.G));
-        p.s_ij[k] = sa, p.s_ji[k] = sb, p.t_ij[k] = ta, p.t_ji[k] = tb;
+        plc[o] = mplc[q];
+        p.s_ij[k] = msa[q], p.s_ji[k] = msb[q], p.t_ij[k] = mta[q], p.t_ji[k] = mtb[q];
+        const int a = mea[q], b = meb[q];
         // Eq. 6: breaking begins (apply_bond_events)
         kind[o] = ip.fracture && std::max(p.w_ij[k], p.w_ji[k]) >= ip.w_fract &&
                           !(e.no_fracture[a] | e.no_fracture[b])
@@ -2010,11 +2172,10 @@ namespace dem
   double System::pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb,
                                     double pa, double pb, double ua, double ub) const
   {
-    const double pbar = pair_pbar(k, pa, pb, ua, ub);
-    const double da = sa - pbar, db = sb - pbar;
-    return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
-            e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
-           (4.0 * mc_.G);
+    // (pair_pbar's mean, then the springs)
+    return spring_energy(p.q_ij[k], p.q_ji[k], beta_a_[k], beta_b_[k], e.volume0[p.i[k]],
+                         e.volume0[p.j[k]], pw_a_[k], pw_b_[k], mc_.G, sa, sb, ta, tb, pa, pb, ua,
+                         ub);
   }
 
   double System::volumetric_energy_density(std::size_t k, double P, double U, double szz) const

@@ -167,6 +167,11 @@ namespace dem
     /// in doubles per element plus a constant: past it the table starts again and the
     /// elements compute their rows anew, to the same bits. Tests set both to 0.
     std::size_t metric_table_per_element = 48, metric_table_slack = 4096;
+    /// Test switch: the return maps on the mapped linked pairs' sides (step 1 of
+    /// correction_force_pass) by the scalar formulas, pair by pair (correct_side,
+    /// pair_spring_energy, pair_j), instead of the vectorized map_sides; the same bits
+    /// (CorrectionPass.* tests).
+    bool scalar_side_maps = false;
     /// Rebuilds the contact list now: call it after moving elements other than by
     /// step() (step() bounds the displacements by the drifts it makes).
     void refresh_contacts()
@@ -215,6 +220,7 @@ namespace dem
     bool metric_ln_j(std::size_t k, double &lnj);
     /// metric_ln_j for N slots (0: metric_n_[k])
     template <std::size_t N> bool metric_fit(std::size_t k, double &lnj);
+    void set_metric_weights(std::size_t k, std::size_t nb, const double *betas);
     void metric_inverse(std::size_t k);
     double trial_trace_change(std::size_t k, double *cd = nullptr) const;
     void reset_side_weights(std::size_t k, bool book);
@@ -279,6 +285,10 @@ namespace dem
     }
     double correct_side(int el, double nx, double ny, double &sig, double &tau,
                         bool shift = true) const;
+    /// Step 1 of correction_force_pass for the linked pair k by the scalar formulas
+    /// (scalar_side_maps): the sides under the maps, their plastic work, the energy plc
+    void scalar_side_map(std::size_t k, double &sa, double &sb, double &ta, double &tb,
+                         double &dwa, double &dwb, double &plc) const;
     // contacts, welding and fracture (interaction.cc)
     void sync_contacts(bool force);
     void contact_pass();
@@ -339,6 +349,9 @@ namespace dem
     /// set by return_pass, read by the correction: two byte loads a pair, not four doubles)
     std::vector<std::uint8_t> mapped_;
     Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map (of mapped_ elements only)
+    /// sigma_y at the element's eps_p after its return (of mapped_ elements only; the
+    /// correction's plastic work of the sides, map_sides in correction_force_pass)
+    Vec sy_map_;
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair

@@ -1,0 +1,92 @@
+// The return maps on the sides of the mapped linked pairs (step 1 of
+// System::correction_force_pass) run vectorized over a list of those pairs
+// (map_sides: an end whose map is the identity computes its correction too and keeps
+// its sides by a select). System::scalar_side_maps runs them by the scalar formulas
+// instead, pair by pair (correct_side, pair_spring_energy, pair_j), as the pass did
+// until 2026-12-21. A free block driven past yield must end bit for bit the same
+// both ways (operator== on the bytes: no tolerance, the claim is identity), in both
+// plane states, with the current and the reference face areas (the two instances of
+// map_sides) and with a tabulated hardening curve (map_sides reads sigma_y that the
+// return stored, correct_side evaluates the curve).
+#include "lattice_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace
+{
+  struct Case
+  {
+    dem::PlaneState plane;
+    dem::FaceArea areas;
+    bool table;
+  };
+
+  void drive(dem::System &s, const Case &c, bool scalar)
+  {
+    s.scalar_side_maps = scalar;
+    s.prm.face_area = c.areas;
+    dem::Material m = test::bronze();
+    if (c.table)
+      m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
+    test::make_lattice(s, 24, 20, false, false, m, c.plane);
+    // sides prestrained past yield (as bench_dem_lattice) and velocity noise: some
+    // elements go on yielding, others unload, so pairs with one mapped end, with
+    // two, and with none all occur
+    for (std::size_t k = 0; k < s.p.size(); ++k)
+    {
+      const double c2 = s.p.nx[k] * s.p.nx[k] - s.p.ny[k] * s.p.ny[k];
+      s.p.s_ij[k] = s.p.s_ji[k] = 3.0 * 360e6 * c2;
+    }
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 2.0);
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
+    for (int n = 0; n < 300; ++n)
+      s.step();
+  }
+
+  bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  }
+} // namespace
+
+TEST(CorrectionPass, VectorizedSideMapsEqualTheScalarFormulasBitForBit)
+{
+  for (const Case c : {Case{dem::PlaneState::plane_stress, dem::FaceArea::current, false},
+                       Case{dem::PlaneState::plane_strain, dem::FaceArea::current, false},
+                       Case{dem::PlaneState::plane_strain, dem::FaceArea::reference, false},
+                       Case{dem::PlaneState::plane_stress, dem::FaceArea::current, true}})
+  {
+    SCOPED_TRACE(std::string(c.plane == dem::PlaneState::plane_strain ? "plane strain" : "plane stress") +
+                 (c.areas == dem::FaceArea::current ? ", current areas" : ", reference areas") +
+                 (c.table ? ", hardening table" : ""));
+    dem::System vec, ref;
+    drive(vec, c, false);
+    drive(ref, c, true);
+    // the case covers what it claims: many elements yielded (the sides of their pairs
+    // went through the maps), and plastic work was booked on the pairs
+    std::size_t plastic = 0;
+    for (std::size_t k = 0; k < vec.e.size(); ++k)
+      plastic += vec.e.eps_p[k] > 0.0;
+    EXPECT_GT(plastic, vec.e.size() / 2);
+    double w = 0.0;
+    for (std::size_t k = 0; k < vec.p.size(); ++k)
+      w += vec.p.w_ij[k] + vec.p.w_ji[k];
+    EXPECT_GT(w, 0.0);
+    EXPECT_GT(vec.energy.plastic, 0.0);
+    for (dem::Vec dem::Elements::*v : {&dem::Elements::x, &dem::Elements::y, &dem::Elements::vx,
+                          &dem::Elements::theta, &dem::Elements::sxx, &dem::Elements::sxy,
+                          &dem::Elements::eps_p, &dem::Elements::p_side})
+      EXPECT_TRUE(same_bits(vec.e.*v, ref.e.*v));
+    for (dem::Vec dem::Pairs::*v : {&dem::Pairs::s_ij, &dem::Pairs::s_ji, &dem::Pairs::t_ij,
+                          &dem::Pairs::t_ji, &dem::Pairs::w_ij, &dem::Pairs::w_ji,
+                          &dem::Pairs::q_ij})
+      EXPECT_TRUE(same_bits(vec.p.*v, ref.p.*v));
+    EXPECT_EQ(0, std::memcmp(&vec.energy.plastic, &ref.energy.plastic, sizeof(double)));
+  }
+}
