@@ -1516,7 +1516,8 @@ namespace dem
     const std::size_t n = e.size();
     std::copy_n(lat_tr_.begin(), n, lat_trace_.begin());
     // an element whose map is the identity keeps its P and U, and its map_a_, map_b_,
-    // p_trial_, u_trial_ and p_map_ are not read this step (mapped_ says which are;
+    // p_trial_, u_trial_, p_map_ and sy_map_ are not set this step: they are read only
+    // where mapped_ says they were, or under a zero mask that discards them (map_sides;
     // until 2026-12-13 five passes over the elements set them for all)
     mapped_.assign(n, 0); // (sized here too: a restored checkpoint does not archive it)
     constexpr std::size_t chunk = 256;
@@ -1583,10 +1584,15 @@ namespace dem
     const double a = shift ? map_a_[el] : 0.0, b = map_b_[el];
     if (a == 0.0 && b == 1.0)
       return 0.0;
-    double dw;
-    map_side(mask_of(true), a, b, nx, ny, tsxx_[el], tsxy_[el], tsyy_[el], tszz_[el], e.sxx[el],
-             e.sxy[el], e.syy[el], e.szz[el], curve_.stress(e.eps_p[el]), mc_.G, sig, tau, dw);
-    return dw;
+    // (map_side is the same arithmetic in the form map_sides vectorizes; the two are
+    // kept apart so that CorrectionPass.* compares two codings of it)
+    const double ttt = tsxx_[el] * ny * ny - 2.0 * tsxy_[el] * nx * ny + tsyy_[el] * nx * nx;
+    const double tc = e.sxx[el] * ny * ny - 2.0 * e.sxy[el] * nx * ny + e.syy[el] * nx * nx;
+    const double s1 = a + b * sig, t1 = b * tau;
+    const double dep =
+        (von_mises(sig, ttt, tau, tszz_[el]) - von_mises(s1, tc, t1, e.szz[el])) / (3.0 * mc_.G);
+    sig = s1, tau = t1;
+    return curve_.stress(e.eps_p[el]) * std::max(dep, 0.0);
   }
 
   void System::scalar_side_map(std::size_t k, double &sa, double &sb, double &ta, double &tb,
@@ -1701,8 +1707,9 @@ namespace dem
     }
 
     /// Inputs and outputs of map_sides: a list of n linked pairs (k, offsets into the
-    /// pair arrays; ea, eb their ends; ma, mb 1 where that end's map is not the
-    /// identity), the pair arrays, the element arrays, and the results by list position
+    /// pair arrays; ea, eb their ends; ma, mb masks of pick, all ones where that end's
+    /// map is not the identity), the pair arrays, the element arrays, and the results
+    /// by list position
     struct MapSideArrays
     {
       const std::int32_t *k, *ea, *eb;
@@ -1755,12 +1762,36 @@ namespace dem
         map_side(mb, a.map_a[eb], a.map_b[eb], nx, ny, a.tsxx[eb], a.tsxy[eb], a.tsyy[eb],
                  a.tszz[eb], a.sxx[eb], a.sxy[eb], a.syy[eb], a.szz[eb], a.sy_map[eb], G, sb, tb,
                  dwb);
+        // dissipation: the springs' share of the energy the returns release, and the
+        // energy the next split will remove by equalising the two sides (Newton's
+        // third law for the new totals: springs in series brought to one stress at
+        // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
+        // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
+        // correction itself: the drop alone counts the trial overshoot (first order in
+        // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
+        // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
+        // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
+        // Plane stress too since 2026-12-13: it was plane strain only, because in the
+        // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
+        // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
+        // cancelling the unbooked J - 1 work of the face areas. With the energies
+        // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
+        // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
+        // at 2.28 % without and 0.30 % with it (5.24 % before either change).
+        // The correction's own energy is the map's change of the sides and of P
+        // (p_map_), not the re-anchor of P and U. A re-anchor is a re-measure of
+        // the volumetric part, not the trial's overshoot; taken as a correction it
+        // dropped 7.6e-12 J in one step of the plane-stress weld shear, where an
+        // element that had been elastic since the slide yielded again with P + U
+        // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of the work; the
+        // collision 1.3 % -> 0.57 %).
+        // (all per reference volume, times the J of the pair's forces; added to
+        // energy.plastic in step 3, in pair order)
         const double aa = va * pwa, ab = vb * pwb;
         const double ds = sa - sb, dt = ta - tb;
         double pj = 1.0; // System::pair_j
         if constexpr (current_areas)
           pj = (a.jr[ea] * qb + a.jr[eb] * qa) / (a.radius[ea] * qb + a.radius[eb] * qa);
-        // (correction_force_pass says what each term is)
         a.plc[o] =
             pj * (spring0 -
                   spring_energy(qa, qb, ba, bb, va, vb, pwa, pwb, G, sa, sb, ta, tb, psa, psb, pua,
@@ -1787,8 +1818,9 @@ namespace dem
     const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
     const bool areas = current_areas(), damping = prm.damping_ratio > 0.0;
-    // 2 kB of flags, 16 x 2 kB of forces, energies and the mapped pairs' sides on the
-    // stack, in L1
+    // on the stack: 256 B of flags, 3 kB of the mapped pairs' offsets and ends, and 15 x
+    // 2 kB of forces, energies, masks and the mapped pairs' sides and works (33 kB, in
+    // the 48 kB L1 of this machine)
     constexpr std::size_t chunk = 256;
     std::uint8_t kind[chunk]; // 0 other, 1 linked, 2 linked and mapped, 3 ... and breaking
     double fxc[chunk], fyc[chunk], tqac[chunk], tqbc[chunk], dwc[chunk], plc[chunk];
@@ -1843,31 +1875,6 @@ namespace dem
           scalar_side_map(k, msa[q], msb[q], mta[q], mtb[q], mwa[q], mwb[q], mplc[q]);
         p.w_ij[k] += mwa[q];
         p.w_ji[k] += mwb[q];
-        // dissipation: the springs' share of the energy the returns release, and the
-        // energy the next split will remove by equalising the two sides (Newton's
-        // third law for the new totals: springs in series brought to one stress at
-        // fixed elongation lose (A_a A_b / (A_a + A_b)) (mismatch)^2 / 4G, A = V0 w)
-        // Backward-Euler dissipation sigma_n+1 : d eps_p = drop - energy of the
-        // correction itself: the drop alone counts the trial overshoot (first order in
-        // the step: 60 m/s impact at dt = 0.2 d/c_p, plane strain, energy error 5.2 %
-        // -> 0.27 %; plane stress 7.9 % -> 2.4 %). The element terms keep the drop
-        // (subtracting their correction's energy too gave 0.41 % and 3.6 %).
-        // Plane stress too since 2026-12-13: it was plane strain only, because in the
-        // quasi-static weld shear (Bonds.WeldingAbove*, plane stress) it took the
-        // balance from 0.11 % to 1.55 %; but that 0.11 % was the trial overshoot
-        // cancelling the unbooked J - 1 work of the face areas. With the energies
-        // booked at the forces' J (pair_j) the weld shear is at 0.94 % without this
-        // term and -0.59 % with it, and the quick sliding scene (pure DEM, 10 um)
-        // at 2.28 % without and 0.30 % with it (5.24 % before either change).
-        // The correction's own energy is the map's change of the sides and of P
-        // (p_map_), not the re-anchor of P and U. A re-anchor is a re-measure of
-        // the volumetric part, not the trial's overshoot; taken as a correction it
-        // dropped 7.6e-12 J in one step of the plane-stress weld shear, where an
-        // element that had been elastic since the slide yielded again with P + U
-        // 220 MPa off its anchor (2026-12-13: -1.15 % -> +0.05 % of the work; the
-        // collision 1.3 % -> 0.57 %).
-        // (all per reference volume, times the J of the pair's forces; added to
-        // energy.plastic in step 3, in pair order)
         plc[o] = mplc[q];
         p.s_ij[k] = msa[q], p.s_ji[k] = msb[q], p.t_ij[k] = mta[q], p.t_ji[k] = mtb[q];
         const int a = mea[q], b = meb[q];
@@ -2172,10 +2179,13 @@ namespace dem
   double System::pair_spring_energy(std::size_t k, double sa, double sb, double ta, double tb,
                                     double pa, double pb, double ua, double ub) const
   {
-    // (pair_pbar's mean, then the springs)
-    return spring_energy(p.q_ij[k], p.q_ji[k], beta_a_[k], beta_b_[k], e.volume0[p.i[k]],
-                         e.volume0[p.j[k]], pw_a_[k], pw_b_[k], mc_.G, sa, sb, ta, tb, pa, pb, ua,
-                         ub);
+    // (spring_energy is the same arithmetic on operands, for map_sides; kept apart so
+    // that CorrectionPass.* compares two codings of it)
+    const double pbar = pair_pbar(k, pa, pb, ua, ub);
+    const double da = sa - pbar, db = sb - pbar;
+    return (e.volume0[p.i[k]] * pw_a_[k] * (da * da + ta * ta) +
+            e.volume0[p.j[k]] * pw_b_[k] * (db * db + tb * tb)) /
+           (4.0 * mc_.G);
   }
 
   double System::volumetric_energy_density(std::size_t k, double P, double U, double szz) const

@@ -1,9 +1,10 @@
 // System::save / load (checkpoint.h): everything a step reads that an earlier
 // step wrote. The scratch arrays that every step overwrites before reading are
 // saved too: cheaper to keep than to prove each one dead, and a restart then
-// starts from the very bytes the uninterrupted run had (Restart.* tests); the
-// metric fits' cached slots and rows alone are computed again, to the same bits
-// (load).
+// starts from the very bytes the uninterrupted run had (Restart.* tests). Not
+// saved: the metric fits' cached slots and rows, computed again to the same bits
+// (load), and mapped_ and sy_map_, which every step's returns set before the
+// correction reads them.
 #include "system.h"
 
 #include <sstream>

@@ -3,17 +3,23 @@
 // (map_sides: an end whose map is the identity computes its correction too and keeps
 // its sides by a select). System::scalar_side_maps runs them by the scalar formulas
 // instead, pair by pair (correct_side, pair_spring_energy, pair_j), as the pass did
-// until 2026-12-21. A free block driven past yield must end bit for bit the same
-// both ways (operator== on the bytes: no tolerance, the claim is identity), in both
-// plane states, with the current and the reference face areas (the two instances of
-// map_sides) and with a tabulated hardening curve (map_sides reads sigma_y that the
-// return stored, correct_side evaluates the curve).
+// until 2026-12-21; the two are separate codings of the same arithmetic (map_side,
+// spring_energy against correct_side, pair_spring_energy). A free block driven past
+// yield must end bit for bit the same both ways (operator== on the bytes: no
+// tolerance, the claim is identity), in both plane states, with the current and the
+// reference face areas (the two instances of map_sides), with a tabulated hardening
+// curve (map_sides reads the sigma_y the return stored, correct_side evaluates the
+// curve), and with a work to fracture low enough that breaking begins (the onset
+// test after the maps; breaking pairs take correct_side in interaction.cc).
+// Pairs with one mapped end and with two both occur (a review counted about 13,000
+// and 5,000 pair-steps of each in such a run).
 #include "lattice_helpers.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace
@@ -23,12 +29,17 @@ namespace
     dem::PlaneState plane;
     dem::FaceArea areas;
     bool table;
+    double w_fract; // J/m^3 (the bronze's 141e6: no pair starts breaking here)
+    double noise;   // m/s, the initial velocities' standard deviation
+    double damping; // DEM/Damping ratio
   };
 
   void drive(dem::System &s, const Case &c, bool scalar)
   {
     s.scalar_side_maps = scalar;
     s.prm.face_area = c.areas;
+    s.prm.interaction.w_fract = c.w_fract;
+    s.prm.damping_ratio = c.damping;
     dem::Material m = test::bronze();
     if (c.table)
       m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
@@ -42,7 +53,7 @@ namespace
       s.p.s_ij[k] = s.p.s_ji[k] = 3.0 * 360e6 * c2;
     }
     std::mt19937 rng(11);
-    std::normal_distribution<double> noise(0.0, 2.0);
+    std::normal_distribution<double> noise(0.0, c.noise);
     for (std::size_t k = 0; k < s.e.size(); ++k)
       s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
     for (int n = 0; n < 300; ++n)
@@ -57,14 +68,23 @@ namespace
 
 TEST(CorrectionPass, VectorizedSideMapsEqualTheScalarFormulasBitForBit)
 {
-  for (const Case c : {Case{dem::PlaneState::plane_stress, dem::FaceArea::current, false},
-                       Case{dem::PlaneState::plane_strain, dem::FaceArea::current, false},
-                       Case{dem::PlaneState::plane_strain, dem::FaceArea::reference, false},
-                       Case{dem::PlaneState::plane_stress, dem::FaceArea::current, true}})
+  using dem::FaceArea;
+  using dem::PlaneState;
+  // (the last two: 20 m/s of noise and damping, where some sides' corrections raise
+  // their sigma_eq and the work's clamp at 0 matters)
+  for (const Case c : {Case{PlaneState::plane_stress, FaceArea::current, false, 141e6, 2.0, 0.0},
+                       Case{PlaneState::plane_strain, FaceArea::current, false, 141e6, 2.0, 0.0},
+                       Case{PlaneState::plane_strain, FaceArea::reference, false, 141e6, 2.0, 0.0},
+                       Case{PlaneState::plane_stress, FaceArea::current, true, 141e6, 2.0, 0.0},
+                       Case{PlaneState::plane_strain, FaceArea::current, true, 141e6, 2.0, 0.0},
+                       Case{PlaneState::plane_stress, FaceArea::current, false, 20e6, 20.0, 0.05},
+                       Case{PlaneState::plane_strain, FaceArea::reference, true, 20e6, 20.0, 0.05},
+                       Case{PlaneState::plane_stress, FaceArea::current, false, 1e6, 20.0, 0.05},
+                       Case{PlaneState::plane_strain, FaceArea::current, false, 1e6, 20.0, 0.05}})
   {
-    SCOPED_TRACE(std::string(c.plane == dem::PlaneState::plane_strain ? "plane strain" : "plane stress") +
-                 (c.areas == dem::FaceArea::current ? ", current areas" : ", reference areas") +
-                 (c.table ? ", hardening table" : ""));
+    SCOPED_TRACE(std::string(c.plane == PlaneState::plane_strain ? "plane strain" : "plane stress") +
+                 (c.areas == FaceArea::current ? ", current areas" : ", reference areas") +
+                 (c.table ? ", hardening table" : "") + ", W_fract " + std::to_string(c.w_fract));
     dem::System vec, ref;
     drive(vec, c, false);
     drive(ref, c, true);
@@ -79,6 +99,9 @@ TEST(CorrectionPass, VectorizedSideMapsEqualTheScalarFormulasBitForBit)
       w += vec.p.w_ij[k] + vec.p.w_ji[k];
     EXPECT_GT(w, 0.0);
     EXPECT_GT(vec.energy.plastic, 0.0);
+    if (c.w_fract < 2e6)
+      EXPECT_GT(vec.bonds.breaks_started, 0u);
+    EXPECT_EQ(vec.bonds.breaks_started, ref.bonds.breaks_started);
     for (dem::Vec dem::Elements::*v : {&dem::Elements::x, &dem::Elements::y, &dem::Elements::vx,
                           &dem::Elements::theta, &dem::Elements::sxx, &dem::Elements::sxy,
                           &dem::Elements::eps_p, &dem::Elements::p_side})
