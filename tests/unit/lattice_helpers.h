@@ -5,6 +5,9 @@
 #include "dem/system.h"
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 namespace test
 {
@@ -27,6 +30,30 @@ namespace test
     dem::add_hex_block(s.e, nx, ny, 0.25 * g.d, 0.25 * g.d, g, dem::Origin::lower);
     dem::link_neighbours(s.e, s.p, s.box, g);
     s.setup();
+  }
+
+  /// Drives a block past yield, as bench_dem_lattice: every pair side prestrained to
+  /// a deviatoric ~1.7 sigma_y of the bronze, velocity noise of standard deviation
+  /// `noise` m/s (seeded), then `steps` steps.
+  inline void yield_and_shake(dem::System &s, unsigned seed, double noise, int steps)
+  {
+    for (std::size_t k = 0; k < s.p.size(); ++k)
+    {
+      const double c2 = s.p.nx[k] * s.p.nx[k] - s.p.ny[k] * s.p.ny[k];
+      s.p.s_ij[k] = s.p.s_ji[k] = 3.0 * 360e6 * c2;
+    }
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> v(0.0, noise);
+    for (std::size_t k = 0; k < s.e.size(); ++k)
+      s.e.vx[k] = v(rng), s.e.vy[k] = v(rng);
+    for (int n = 0; n < steps; ++n)
+      s.step();
+  }
+
+  /// Two arrays equal byte for byte (no tolerance: for claims of identity).
+  inline bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
   }
 
   /// Applies x <- x + (H - I) (x - c) to all elements and the box (affine map).

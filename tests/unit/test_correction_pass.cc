@@ -47,23 +47,9 @@ namespace
     // sides prestrained past yield (as bench_dem_lattice) and velocity noise: some
     // elements go on yielding, others unload, so pairs with one mapped end, with
     // two, and with none all occur
-    for (std::size_t k = 0; k < s.p.size(); ++k)
-    {
-      const double c2 = s.p.nx[k] * s.p.nx[k] - s.p.ny[k] * s.p.ny[k];
-      s.p.s_ij[k] = s.p.s_ji[k] = 3.0 * 360e6 * c2;
-    }
-    std::mt19937 rng(11);
-    std::normal_distribution<double> noise(0.0, c.noise);
-    for (std::size_t k = 0; k < s.e.size(); ++k)
-      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
-    for (int n = 0; n < 300; ++n)
-      s.step();
+    test::yield_and_shake(s, 11, c.noise, 300);
   }
 
-  bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
-  {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-  }
 } // namespace
 
 TEST(CorrectionPass, VectorizedSideMapsEqualTheScalarFormulasBitForBit)
@@ -105,11 +91,11 @@ TEST(CorrectionPass, VectorizedSideMapsEqualTheScalarFormulasBitForBit)
     for (dem::Vec dem::Elements::*v : {&dem::Elements::x, &dem::Elements::y, &dem::Elements::vx,
                           &dem::Elements::theta, &dem::Elements::sxx, &dem::Elements::sxy,
                           &dem::Elements::eps_p, &dem::Elements::p_side})
-      EXPECT_TRUE(same_bits(vec.e.*v, ref.e.*v));
+      EXPECT_TRUE(test::same_bits(vec.e.*v, ref.e.*v));
     for (dem::Vec dem::Pairs::*v : {&dem::Pairs::s_ij, &dem::Pairs::s_ji, &dem::Pairs::t_ij,
                           &dem::Pairs::t_ji, &dem::Pairs::w_ij, &dem::Pairs::w_ji,
                           &dem::Pairs::q_ij})
-      EXPECT_TRUE(same_bits(vec.p.*v, ref.p.*v));
+      EXPECT_TRUE(test::same_bits(vec.p.*v, ref.p.*v));
     EXPECT_EQ(0, std::memcmp(&vec.energy.plastic, &ref.energy.plastic, sizeof(double)));
   }
 }

@@ -20,23 +20,9 @@ namespace
   {
     test::make_lattice(s, 24, 20, false, false, test::bronze(), ps);
     // sides prestrained past yield (as bench_dem_lattice) and velocity noise
-    for (std::size_t k = 0; k < s.p.size(); ++k)
-    {
-      const double c2 = s.p.nx[k] * s.p.nx[k] - s.p.ny[k] * s.p.ny[k];
-      s.p.s_ij[k] = s.p.s_ji[k] = 3.0 * 360e6 * c2;
-    }
-    std::mt19937 rng(7);
-    std::normal_distribution<double> noise(0.0, 2.0);
-    for (std::size_t k = 0; k < s.e.size(); ++k)
-      s.e.vx[k] = noise(rng), s.e.vy[k] = noise(rng);
-    for (int n = 0; n < 300; ++n)
-      s.step();
+    test::yield_and_shake(s, 7, 2.0, 300);
   }
 
-  bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
-  {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-  }
 } // namespace
 
 TEST(MetricCache, SharedRowsAndTableRestartsChangeNoBit)
@@ -67,10 +53,10 @@ TEST(MetricCache, SharedRowsAndTableRestartsChangeNoBit)
           &dem::Elements::sxx, &dem::Elements::syy, &dem::Elements::sxy, &dem::Elements::szz,
           &dem::Elements::eps_p, &dem::Elements::p_side, &dem::Elements::p_uni,
           &dem::Elements::ln_j})
-      EXPECT_TRUE(same_bits(roomy.e.*member, tight.e.*member));
+      EXPECT_TRUE(test::same_bits(roomy.e.*member, tight.e.*member));
     for (const auto member : {&dem::Pairs::s_ij, &dem::Pairs::s_ji, &dem::Pairs::t_ij,
                               &dem::Pairs::t_ji, &dem::Pairs::q_ij, &dem::Pairs::w_ij})
-      EXPECT_TRUE(same_bits(roomy.p.*member, tight.p.*member));
+      EXPECT_TRUE(test::same_bits(roomy.p.*member, tight.p.*member));
     const dem::EnergyReport a = roomy.energy_report(), b = tight.energy_report();
     EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
   }
