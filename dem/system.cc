@@ -102,7 +102,6 @@ namespace dem
       tau = pick(m, t1, tau);
     }
 
-
     /// Force sigma n + tau t of a pair (areas included; on its j end, the opposite on
     /// its i end), its torque factor tq (the ends' torques are q tq), and with damping
     /// the pair damping at cd on the relative velocity rv (the tangential part, rv_t
