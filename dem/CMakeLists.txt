@@ -1,5 +1,5 @@
 set(DEM_SOURCES
-  state.cc packing.cc system.cc interaction.cc fragments.cc specimen.cc press_shear.cc surface.cc slide_scene.cc slide.cc stages.cc io_util.cc contact_search.cc system_checkpoint.cc)
+  state.cc packing.cc system.cc interaction.cc fragments.cc specimen.cc press_shear.cc surface.cc slide_scene.cc slide.cc stages.cc io_util.cc contact_search.cc system_checkpoint.cc pass_schedule.cc)
 
 # One DEM library target with the project's flags
 function(dem_library name)

@@ -293,6 +293,8 @@ namespace dem
       for (std::size_t k = 0; k < np; ++k)
         elem_pairs_[fill[p.i[k]]++] = k, elem_pairs_[fill[p.j[k]]++] = k;
     }
+    schedule_.clear();
+    deferred_plastic_.reserve(np); // (at most one term a pair: no allocation in a step)
     mixed_pairs_.clear();
     for (std::size_t k = 0; k < np; ++k)
     {
@@ -573,16 +575,25 @@ namespace dem
     }
   } // namespace
 
-  void System::kinematics_pass()
+  // What the passes of elements [k0, k1) add to: the forces, the accumulators of the
+  // pair sums (and r_edge_ in plane strain, sized by compute_forces)
+  void System::reset_range(std::size_t k0, std::size_t k1)
   {
-    const std::size_t n = e.size();
-    std::fill_n(acc_.begin(), n, ElementAccumulators{});
-    std::fill_n(acc_b_.begin(), n, LeastSquaresSums{});
+    const std::size_t m = k1 - k0;
+    std::fill_n(e.fx.begin() + k0, m, 0.0);
+    std::fill_n(e.fy.begin() + k0, m, 0.0);
+    std::fill_n(e.torque.begin() + k0, m, 0.0);
+    std::fill_n(acc_.begin() + k0, m, ElementAccumulators{});
+    std::fill_n(acc_b_.begin() + k0, m, LeastSquaresSums{});
+    if (prm.plane_state == PlaneState::plane_strain)
+      std::fill_n(r_edge_.begin() + k0, m, 0.0);
+  }
+
+  // The pair kinematics of pairs [first, np) (first a multiple of the chunk)
+  void System::kinematics_range(std::size_t first, std::size_t np)
+  {
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
-    if (trace_closure)
-      r_edge_.assign(n, 0.0);
-    const std::size_t np = p.size();
     const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
     // chunks of pairs: what stays within the pass (the old normals for the atan2
     // pairs, the pair vectors, eps, the trial side values) lives in L1 between the
@@ -591,7 +602,7 @@ namespace dem
     constexpr std::size_t chunk = 256;
     double nxc[chunk], nyc[chunk], rxc[chunk], ryc[chunk], epsc[chunk];
     double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
-    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
       // 1. the arithmetic of the chunk's pairs, vectorized (pair_geometry)
@@ -937,19 +948,18 @@ namespace dem
   //    or the least-squares volume there pump energy);
   //  - otherwise, and on the step the measure changes: the pair-based closure
   //    A / (3 - D (f + c)), which has an energy potential.
-  __attribute__((flatten)) void System::volume_closure_pass()
+  __attribute__((flatten)) void System::closure_range(std::size_t k0, std::size_t k1)
   {
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
     const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
-    const std::size_t n = e.size();
     // P dbeta of this step's beta-weighted sides: metric_ln_j writes them, split_pairs
     // reads them and leaves zeros (so every other side reads 0; until 2026-12-13 a
     // fill of both arrays here, a pass over the pairs of its own). A step that resets
     // the weights of an element keeps what metric_ln_j wrote: zeroing it there took
     // the plane-strain free collision from 0.58 % to 1.11 % (Bonds.FreeCollision*,
     // 2026-12-13) -- measured, not understood (docs/dem_pair_law.md)
-    for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t k = k0; k < k1; ++k)
     {
       const double f = fab_f_[k], A = acc_[k].a;
       const std::uint8_t previous = e.volume_measure[k];
@@ -1111,6 +1121,10 @@ namespace dem
       }
       e.szz[k] += dszz;
     }
+    // the Eq. 1 tensors S, which the split's sums give anew (the closure read the
+    // trial's; until 2026-12-21 a fill at the start of split_pass)
+    for (std::size_t k = k0; k < k1; ++k)
+      acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
   }
 
   // The trace closures' measure (plane strain): the trace of the trial sigma_hat =
@@ -1206,18 +1220,15 @@ namespace dem
     }
   } // namespace
 
-  void System::split_pass()
+  // The split of pairs [first, np) (first a multiple of the chunk) and their sums
+  void System::split_range(std::size_t first, std::size_t np)
   {
-    const std::size_t n = e.size();
-    for (std::size_t k = 0; k < n; ++k)
-      acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
-    const std::size_t np = p.size();
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     // in chunks of 256 pairs (2026-12-21): the split, then the element sums while the
     // chunk's side values are in L1 (until then a second pass over all pairs read them
     // again: cachegrind, tests/bench/RESULTS.md)
     constexpr std::size_t chunk = 256;
-    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
       const SplitArrays arrays{p.stage.data() + k0, p.i.data() + k0,     p.j.data() + k0,
@@ -1251,10 +1262,9 @@ namespace dem
 
   // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference
   // fabric), for the trace closure of the next step (plane strain).
-  void System::lattice_traces()
+  void System::traces_range(std::size_t k0, std::size_t k1)
   {
-    const std::size_t n = e.size();
-    for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t k = k0; k < k1; ++k)
     {
       double ga, gb, gc;
       reference_fabric(k, ga, gb, gc);
@@ -1501,7 +1511,7 @@ namespace dem
   // In chunks of 256 elements: the trial of the common case vectorized
   // (element_trials), then per element the other cases' trial (return_trial_slow)
   // and the return (return_element).
-  void System::return_pass()
+  void System::return_range(std::size_t first, std::size_t last)
   {
     static_assert(sizeof(ElementAccumulators) == acc_stride * sizeof(double) &&
                       offsetof(ElementAccumulators, fxx) == acc_fxx * sizeof(double) &&
@@ -1512,18 +1522,18 @@ namespace dem
                       offsetof(ElementAccumulators, syx) == acc_syx * sizeof(double) &&
                       offsetof(ElementAccumulators, syy) == acc_syy * sizeof(double),
                   "element_trials reads ElementAccumulators as doubles");
-    const std::size_t n = e.size();
-    std::copy_n(lat_tr_.begin(), n, lat_trace_.begin());
+    std::copy_n(lat_tr_.begin() + first, last - first, lat_trace_.begin() + first);
     // an element whose map is the identity keeps its P and U, and its map_a_, map_b_,
     // p_trial_, u_trial_, p_map_ and sy_map_ are not set this step: they are read only
     // where mapped_ says they were, or under a zero mask that discards them (map_sides;
     // until 2026-12-13 five passes over the elements set them for all)
-    mapped_.assign(n, 0); // (sized here too: a restored checkpoint does not archive it)
+    // (mapped_ sized by compute_forces: a restored checkpoint does not archive it)
+    std::fill(mapped_.begin() + first, mapped_.begin() + last, 0);
     constexpr std::size_t chunk = 256;
     double pxx[chunk], pyy[chunk], pxy[chunk], seq[chunk], fast[chunk];
-    for (std::size_t k0 = 0; k0 < n; k0 += chunk)
+    for (std::size_t k0 = first; k0 < last; k0 += chunk)
     {
-      const std::size_t m = std::min(chunk, n - k0);
+      const std::size_t m = std::min(chunk, last - k0);
       const ElementTrialArrays t{gxx_.data() + k0,
                                  gxy_.data() + k0,
                                  gyy_.data() + k0,
@@ -1557,7 +1567,7 @@ namespace dem
     }
     const bool plane_stress = prm.plane_state == PlaneState::plane_stress;
     if (prm.face_area == FaceArea::current)
-      for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t k = first; k < last; ++k)
       {
         // J R of the element for the face areas S = S0 J R / q; in plane stress J
         // includes the thickness change (plastic + elastic eps_zz)
@@ -1812,9 +1822,8 @@ namespace dem
   // added in the order it was before.
   // (flatten: the helpers of the scalar parts inlined; callgrind bench_dem_lattice 96
   // 20, when step 1 was scalar: -4 % instructions, bit for bit)
-  __attribute__((flatten)) void System::correction_force_pass()
+  __attribute__((flatten)) void System::correction_range(std::size_t first, std::size_t np)
   {
-    const std::size_t np = p.size();
     const InteractionParameters &ip = prm.interaction;
     const bool areas = current_areas(), damping = prm.damping_ratio > 0.0;
     // on the stack: 256 B of flags, 3 kB of the mapped pairs' offsets and ends, and 15 x
@@ -1828,7 +1837,7 @@ namespace dem
     double msa[chunk], msb[chunk], mta[chunk], mtb[chunk];
     double mwa[chunk], mwb[chunk], mplc[chunk];
     const double G = mc_.G;
-    for (std::size_t k0 = 0; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
       // 1. the mapped linked pairs' sides: listed, mapped (map_sides), written back
@@ -1924,7 +1933,11 @@ namespace dem
         }
         if (kind[o] >= 2)
         {
-          energy.plastic += plc[o];
+          // (after the returns' terms: deferred where the returns run interleaved)
+          if (defer_plastic_)
+            deferred_plastic_.push_back(plc[o]);
+          else
+            energy.plastic += plc[o];
           if (kind[o] == 3)
             onset_events_.push_back(k);
         }
@@ -1936,6 +1949,10 @@ namespace dem
         e.torque[b] += tqbc[o];
       }
     }
+  }
+
+  void System::mixed_pair_forces()
+  {
     // Handshake weights (coupling/handshake.h): the element's volumetric part P
     // is energy of the element, booked at the element's weight (elastic_energy),
     // so the force it puts on each of its pairs must carry the element's weight,
@@ -1964,20 +1981,83 @@ namespace dem
     }
   }
 
+  // The passes of a force computation: in sequence, or, on a lattice with no pair
+  // outside it (no contact, welding or breaking pair), interleaved in pieces by
+  // schedule_ (pass_schedule.h) so that a few rows' data stay in cache from one pass
+  // to the next: the same bits (Pipeline.* tests). What makes it so:
+  //  - each pass reads, of other items than its own, only what the passes before it
+  //    wrote: a pair its two elements, an element its pairs, and in the closure
+  //    (stored_pair_energy) the P and U of its neighbours, which the closure itself
+  //    writes in element order and later passes only once the element's closure is
+  //    done (a neighbour's return waits for the split of their pair);
+  //  - the fills a pass made at its start over all elements are made per element
+  //    where nothing reads them any more or yet: reset_range for the pair sums and
+  //    the forces, the closure for the S tensors the split sums anew;
+  //  - the one sum two passes share, energy.plastic (the returns', then the
+  //    correction's), gets the correction's terms after the last return: they wait
+  //    in deferred_plastic_ (a sum of another order would change the last bits);
+  //  - contact_pass, which sits between the traces and the returns, has nothing to
+  //    do without contact pairs; the handshake's mixed pairs follow the last pass.
   void System::compute_forces()
   {
-    const std::size_t n = e.size();
-    std::fill_n(e.fx.begin(), n, 0.0);
-    std::fill_n(e.fy.begin(), n, 0.0);
-    std::fill_n(e.torque.begin(), n, 0.0);
-    kinematics_pass();
-    volume_closure_pass();
-    split_pass();
-    if (prm.plane_state == PlaneState::plane_strain)
-      lattice_traces();
-    contact_pass();
-    return_pass();
-    correction_force_pass();
+    const std::size_t n = e.size(), np = p.size();
+    const bool plane_strain = prm.plane_state == PlaneState::plane_strain;
+    if (plane_strain && r_edge_.size() != n)
+      r_edge_.assign(n, 0.0);
+    if (mapped_.size() != n)
+      mapped_.assign(n, 0);
+    if (n_contact_pairs_ == 0 && !sequential_passes)
+    {
+      if (!schedule_.built_for(n, np))
+        schedule_.build(n, np, p.i.data(), p.j.data());
+      static constexpr PassKind kinds[] = {PassKind::elements, PassKind::pairs,
+                                           PassKind::elements, PassKind::pairs,
+                                           PassKind::elements, PassKind::pairs};
+      deferred_plastic_.clear();
+      defer_plastic_ = true;
+      schedule_.run(kinds, 6,
+                    [&](std::size_t pass, std::size_t begin, std::size_t end)
+                    {
+                      switch (pass)
+                      {
+                        case 0:
+                          reset_range(begin, end);
+                          break;
+                        case 1:
+                          kinematics_range(begin, end);
+                          break;
+                        case 2:
+                          closure_range(begin, end);
+                          break;
+                        case 3:
+                          split_range(begin, end);
+                          break;
+                        case 4:
+                          if (plane_strain)
+                            traces_range(begin, end);
+                          return_range(begin, end);
+                          break;
+                        default:
+                          correction_range(begin, end);
+                      }
+                    });
+      defer_plastic_ = false;
+      for (double w : deferred_plastic_)
+        energy.plastic += w;
+    }
+    else
+    {
+      reset_range(0, n);
+      kinematics_range(0, np);
+      closure_range(0, n);
+      split_range(0, np);
+      if (plane_strain)
+        traces_range(0, n);
+      contact_pass();
+      return_range(0, n);
+      correction_range(0, np);
+    }
+    mixed_pair_forces();
     if (!link_events_.empty() || !onset_events_.empty())
       apply_bond_events();
     for (auto &g : groups)

@@ -12,6 +12,7 @@
 #include "hardening.h"
 #include "packing.h"
 #include "parameters.h"
+#include "pass_schedule.h"
 #include "state.h"
 
 #include <string>
@@ -172,6 +173,13 @@ namespace dem
     /// pair_spring_energy, pair_j), instead of the vectorized map_sides; the same bits
     /// (CorrectionPass.* tests).
     bool scalar_side_maps = false;
+    /// Test switch: the passes of a force computation one after the other, never
+    /// interleaved (compute_forces, pass_schedule.h); the same bits (Pipeline.* tests).
+    bool sequential_passes = false;
+    /// The passes' interleaving in the last force computation: the largest number of
+    /// elements the first pass ran ahead of the last one's finished elements (0 if
+    /// the passes ran in sequence).
+    std::size_t pass_window() const { return n_contact_pairs_ == 0 && !sequential_passes ? schedule_.window() : 0; }
     /// Rebuilds the contact list now: call it after moving elements other than by
     /// step() (step() bounds the displacements by the drifts it makes).
     void refresh_contacts()
@@ -215,8 +223,10 @@ namespace dem
     void reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const;
     void lattice_add(std::size_t k, int sign);
     double local_energy(const std::vector<std::size_t> &elements);
-    void kinematics_pass();
-    void volume_closure_pass();
+    // the passes of compute_forces, each over a range of its items (elements or pairs)
+    void reset_range(std::size_t k0, std::size_t k1);
+    void kinematics_range(std::size_t first, std::size_t np);
+    void closure_range(std::size_t k0, std::size_t k1);
     bool metric_ln_j(std::size_t k, double &lnj);
     /// metric_ln_j for N slots (0: metric_n_[k])
     template <std::size_t N> bool metric_fit(std::size_t k, double &lnj);
@@ -224,12 +234,13 @@ namespace dem
     void metric_inverse(std::size_t k);
     double trial_trace_change(std::size_t k, double *cd = nullptr) const;
     void reset_side_weights(std::size_t k, bool book);
-    void split_pass();
-    void lattice_traces();
-    void return_pass();
+    void split_range(std::size_t first, std::size_t np);
+    void traces_range(std::size_t k0, std::size_t k1);
+    void return_range(std::size_t first, std::size_t last);
     bool return_trial_slow(std::size_t k, double &Pxx, double &Pyy, double &Pxy);
     void return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0);
-    void correction_force_pass();
+    void correction_range(std::size_t first, std::size_t np);
+    void mixed_pair_forces();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
     /// FaceArea::current and the J R of the elements computed (the return pass)
     bool current_areas() const
@@ -391,6 +402,12 @@ namespace dem
     Vec cgxx_, cgxy_, cgyy_;                    // contact fabric of the step
     std::vector<char> active_;                  // contact pair touching this step
     std::vector<std::size_t> link_events_, onset_events_;
+    // interleaved passes (compute_forces): the schedule (built for the pairs' ends,
+    // cleared by update_topology and load), and the correction's plastic terms that
+    // wait for the last return
+    PassSchedule schedule_;
+    std::vector<double> deferred_plastic_;
+    bool defer_plastic_ = false;
     std::vector<std::uint64_t> keys_;           // scratch of sync_contacts
     std::vector<std::size_t> key_index_;
     std::vector<std::size_t> affected_; // elements touched by the bond events of a step

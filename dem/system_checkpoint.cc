@@ -72,6 +72,8 @@ namespace dem
     // needed, to the same bits (clear_metric_cache)
     metric_slots_.assign(elem_pair_start_.empty() ? 0 : elem_pair_start_.back(), MetricSlot{});
     clear_metric_cache();
+    schedule_.clear(); // (the pairs may be others than at setup)
+    deferred_plastic_.reserve(p.size());
     // scratch of one step (set by the returns, read by the correction), not archived
     sy_map_.assign(e.size(), 0.0);
   }

@@ -16,7 +16,8 @@ add_executable(dem_unit_tests
   unit/test_restart.cc
   unit/test_weighted_lattice.cc
   unit/test_metric_cache.cc
-  unit/test_correction_pass.cc)
+  unit/test_correction_pass.cc
+  unit/test_pass_schedule.cc)
 target_link_libraries(dem_unit_tests PRIVATE dem GTest::gtest_main)
 target_include_directories(dem_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
 include(GoogleTest)

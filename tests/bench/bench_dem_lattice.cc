@@ -1,6 +1,12 @@
 // Element-steps per second of a fully linked periodic hexagonal lattice with
 // plasticity on (every element yielding: pure-shear prestrain beyond yield, then
-// undamped steps with velocity noise), one core. Usage: bench_dem_lattice [n_side] [steps]
+// undamped steps with velocity noise), one core. Usage:
+//   bench_dem_lattice [n_side] [steps] [periodic_y] [sequential]
+// periodic_y 0: free faces at the bottom and top rows (a strip periodic in x, as the
+// sliding scene's layer): the passes then run interleaved (pass_schedule.h); across a
+// periodic y the rows 0 and n_side - 1 are neighbours and they run nearly in sequence.
+// sequential 1: the passes one after the other (System::sequential_passes), for the
+// comparison; the same bits.
 #include "lattice_helpers.h"
 
 #include <chrono>
@@ -29,10 +35,13 @@ int main(int argc, char **argv)
 {
   const std::size_t side = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 224; // 50,176 elements
   const int steps = argc > 2 ? std::atoi(argv[2]) : 200;
+  const bool periodic_y = argc > 3 ? std::atoi(argv[3]) != 0 : true;
+  const bool sequential = argc > 4 && std::atoi(argv[4]) != 0;
   for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
   {
     dem::System s;
-    test::make_lattice(s, side, side, true, true, test::bronze(), ps);
+    test::make_lattice(s, side, side, true, periodic_y, test::bronze(), ps);
+    s.sequential_passes = sequential;
     std::mt19937 rng(42);
     std::normal_distribution<double> noise(0.0, 1.0);
     for (std::size_t k = 0; k < s.e.size(); ++k)
@@ -59,9 +68,9 @@ int main(int argc, char **argv)
                           &s.p.t_ji, &s.p.q_ij, &s.p.w_ij})
       h = hash_of(*v, h);
     std::printf("%s: %zu elements, %zu pairs, %d steps, %.3f s, %.3g element-steps/s, %.0f %% "
-                "elements plastic, state hash %016llx\n",
+                "elements plastic, pass window %zu elements, state hash %016llx\n",
                 ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", s.e.size(),
                 s.p.size(), steps, wall, static_cast<double>(steps) * s.e.size() / wall,
-                100.0 * plastic / s.e.size(), static_cast<unsigned long long>(h));
+                100.0 * plastic / s.e.size(), s.pass_window(), static_cast<unsigned long long>(h));
   }
 }
