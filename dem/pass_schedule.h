@@ -42,8 +42,10 @@ namespace dem
   public:
     /// Pieces: pair passes run in whole chunks of pair_chunk pairs (the chunks the
     /// passes vectorize over), element passes in blocks of element_block elements;
-    /// the first pass advances one piece per round.
-    static constexpr std::size_t pair_chunk = 256, element_block = 64;
+    /// the first pass advances lead_step items per round, the others as far as they
+    /// may. (lead_step 512 rather than one block of 64: +5-7 % at 50,176 elements,
+    /// bench_dem_lattice 224 200 0, 2026-12-21: longer runs of each array per piece)
+    static constexpr std::size_t pair_chunk = 256, element_block = 64, lead_step = 512;
 
     /// The dependencies of n elements and np pairs joining elements i[k], j[k].
     void build(std::size_t n, std::size_t np, const std::int32_t *i, const std::int32_t *j);
@@ -94,7 +96,7 @@ namespace dem
         const std::size_t all = total(kinds[s]);
         std::size_t to;
         if (s == 0)
-          to = std::min(all, done[0] + (kinds[0] == PassKind::elements ? element_block : pair_chunk));
+          to = std::min(all, done[0] + lead_step);
         else
           to = limit(kinds[s], done[s], kinds[s - 1], done[s - 1]);
         if (to > done[s])

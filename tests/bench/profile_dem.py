@@ -5,6 +5,7 @@ wall times of this VM swing by up to 1.5x between identical runs (tests/bench/RE
 
   python3 tests/bench/profile_dem.py [--bench build/tests/bench/bench_dem_lattice]
                                      [--side 224] [--ll-mb 16] [--top 16]
+                                     [--more "0 1"]
 
 Runs bench_dem_lattice under cachegrind twice (5 and 25 timed steps after its 5 warm-up
 steps, both plane states) and prints the difference per element-step, so that the
@@ -43,6 +44,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bench", default="build/tests/bench/bench_dem_lattice")
     ap.add_argument("--side", type=int, default=224, help="lattice side (224: 50,176 elements)")
+    ap.add_argument("--more", default="", help="bench_dem_lattice's arguments after the steps "
+                    "(periodic_y, sequential)")
     ap.add_argument("--ll-mb", type=int, default=16, help="simulated last-level cache, MB")
     ap.add_argument("--top", type=int, default=16, help="functions to list")
     a = ap.parse_args()
@@ -57,7 +60,7 @@ def main():
             out = os.path.join(tmp, f"cg_{s}.out")
             cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=yes",
                    f"--LL={a.ll_mb * 1024 * 1024},16,64", f"--cachegrind-out-file={out}",
-                   a.bench, str(a.side), str(s)]
+                   a.bench, str(a.side), str(s)] + a.more.split()
             procs.append(subprocess.Popen(cmd, stdout=subprocess.DEVNULL,
                                           stderr=subprocess.DEVNULL))
         for p in procs:

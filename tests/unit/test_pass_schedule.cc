@@ -128,7 +128,7 @@ TEST(PassSchedule, EveryPieceRunsOnceInOrderAfterWhatItDependsOn)
   // interleaved: each of the three passes over the pairs waits for the row after its
   // pairs' (200 elements) and a piece (256 pairs, 64 elements) more, so the first
   // pass runs at most 3 x (200 + 86 + 64) = 1,050 elements ahead of the last one's
-  // finished elements, of 20,000 (832 measured)
+  // finished elements, of 20,000 (768 measured)
   const std::size_t w = check(grid(200, 100), {E, P, E, P, E, P});
   EXPECT_GT(w, 0u);
   EXPECT_LE(w, 1050u);
@@ -204,7 +204,7 @@ TEST(Pipeline, InterleavedPassesEqualTheSequenceBitForBit)
     {
       // interleaved: rows of 48 elements, three waits of a row (two at a periodic
       // wrap of x, which joins a row's first element to the next row's last) and a
-      // piece each (448 measured in all six cases), and never the whole block
+      // piece each (384 to 448 measured), and never the whole block
       EXPECT_GT(piped.pass_window(), 0u);
       EXPECT_LE(piped.pass_window(), 3u * (2u * 48u + 86u + 64u));
     }
