@@ -42,10 +42,12 @@ namespace dem
   public:
     /// Pieces: pair passes run in whole chunks of pair_chunk pairs (the chunks the
     /// passes vectorize over), element passes in blocks of element_block elements;
-    /// the first pass advances lead_step items per round, the others as far as they
-    /// may. (lead_step 512 rather than one block of 64: +5-7 % at 50,176 elements,
+    /// the first pass advances lead_elements elements or lead_pairs pairs (about as
+    /// many elements' pairs in a lattice) per round, the others as far as they may.
+    /// (512 elements rather than one block of 64: +5-7 % at 50,176 elements,
     /// bench_dem_lattice 224 200 0, 2026-12-21: longer runs of each array per piece)
-    static constexpr std::size_t pair_chunk = 256, element_block = 64, lead_step = 512;
+    static constexpr std::size_t pair_chunk = 256, element_block = 64;
+    static constexpr std::size_t lead_elements = 512, lead_pairs = 6 * pair_chunk;
 
     /// The dependencies of n elements and np pairs joining elements i[k], j[k].
     void build(std::size_t n, std::size_t np, const std::int32_t *i, const std::int32_t *j);
@@ -58,7 +60,8 @@ namespace dem
     void run(const PassKind *kinds, std::size_t m, Run &&run);
 
     /// The largest number of elements the first pass was ahead of the last one's
-    /// finished elements during the last run: the data in flight between the passes.
+    /// finished elements during the last run (for a first pass over the pairs, from
+    /// the largest end of its pairs): the data in flight between the passes.
     std::size_t window() const { return window_; }
 
   private:
@@ -96,7 +99,7 @@ namespace dem
         const std::size_t all = total(kinds[s]);
         std::size_t to;
         if (s == 0)
-          to = std::min(all, done[0] + lead_step);
+          to = std::min(all, done[0] + (kinds[0] == PassKind::elements ? lead_elements : lead_pairs));
         else
           to = limit(kinds[s], done[s], kinds[s - 1], done[s - 1]);
         if (to > done[s])
@@ -109,7 +112,10 @@ namespace dem
       finished_elements =
           last == PassKind::elements ? done[m - 1]
                                      : limit(PassKind::elements, finished_elements, last, done[m - 1]);
-      const std::size_t lead = kinds[0] == PassKind::elements ? done[0] : n_;
+      // the elements the first pass has reached (a pair pass: its pairs' largest end)
+      const std::size_t lead = kinds[0] == PassKind::elements ? done[0]
+                               : done[0] == 0                ? 0
+                                                             : chunk_need_[(done[0] - 1) / pair_chunk];
       if (lead > finished_elements && lead - finished_elements > window_)
         window_ = lead - finished_elements;
       if (!left)
