@@ -63,6 +63,10 @@ namespace dem
     /// finished elements during the last run (for a first pass over the pairs, from
     /// the largest end of its pairs): the data in flight between the passes.
     std::size_t window() const { return window_; }
+    /// The largest number of pairs the first pass over the pairs was ahead of the
+    /// last one at any moment of the last run (after any piece): what scratch by
+    /// pair, written by one pass and read by a later one, must hold in flight.
+    std::size_t pair_span() const { return pair_span_; }
 
   private:
     std::size_t total(PassKind k) const { return k == PassKind::elements ? n_ : np_; }
@@ -78,7 +82,7 @@ namespace dem
     /// pairs a pair pass must have done before element block g may run (the largest
     /// pair of an element of blocks 0..g, plus one)
     std::vector<std::uint32_t> block_need_;
-    std::size_t window_ = 0;
+    std::size_t window_ = 0, pair_span_ = 0;
   };
 
   template <class Run>
@@ -88,9 +92,16 @@ namespace dem
     if (m == 0 || m > max_passes)
       throw std::invalid_argument("PassSchedule::run: 1 to 8 passes");
     std::size_t done[max_passes] = {};
-    window_ = 0;
+    window_ = pair_span_ = 0;
     std::size_t finished_elements = 0; // elements whose items the last pass has all done
     const PassKind last = kinds[m - 1];
+    std::size_t first_pairs = m, last_pairs = m; // the first and the last pass over the pairs
+    for (std::size_t s = 0; s < m; ++s)
+      if (kinds[s] == PassKind::pairs)
+      {
+        first_pairs = std::min(first_pairs, s);
+        last_pairs = s;
+      }
     for (;;)
     {
       bool left = false;
@@ -106,6 +117,8 @@ namespace dem
         {
           run(s, done[s], to);
           done[s] = to;
+          if (first_pairs < m)
+            pair_span_ = std::max(pair_span_, done[first_pairs] - done[last_pairs]);
         }
         left = left || done[s] < all;
       }

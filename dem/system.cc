@@ -624,8 +624,8 @@ namespace dem
                                  nyc,
                                  rxc,
                                  ryc,
-                                 dr_.data() + k0,
-                                 du_.data() + k0,
+                                 dr_.data() + (k0 & pair_ring_),
+                                 du_.data() + (k0 & pair_ring_),
                                  epsc,
                                  s1c,
                                  t1c,
@@ -646,11 +646,12 @@ namespace dem
             continue;
           const int a = p.i[k], b = p.j[k];
           double qa, qb, qsum, inv_den;
-          midpoint_arms(two_g, dr_[k], p.q_ij[k], p.q_ji[k], qa, qb, qsum, inv_den);
-          du_[k] = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
+          double &du = du_[k & pair_ring_];
+          midpoint_arms(two_g, dr_[k & pair_ring_], p.q_ij[k], p.q_ji[k], qa, qb, qsum, inv_den);
+          du = qsum * std::atan2(s, c) - (qa * e.dtheta[a] + qb * e.dtheta[b]);
           const double ta = p.t_ij[k], tb = p.t_ji[k];
           double dg_a, dg_b;
-          shear_split(two_g, du_[k], qa, qb, ta, tb, inv_den, dg_a, dg_b);
+          shear_split(two_g, du, qa, qb, ta, tb, inv_den, dg_a, dg_b);
           if (trace_closure)
             t1c[o] = ta + two_g * dg_a, t2c[o] = tb + two_g * dg_b;
         }
@@ -914,7 +915,7 @@ namespace dem
         const double e0 = stored_pair_energy(pk);
         (slot[o].second ? bb : ba)[pk] = betas[o];
         energy.remeasure += e0 - stored_pair_energy(pk);
-        (slot[o].second ? db : da)[pk] = 0.0;
+        (slot[o].second ? db : da)[pk & pair_ring_] = 0.0;
       }
       return;
     }
@@ -927,7 +928,7 @@ namespace dem
     {
       const std::size_t pk = slot[o].pair;
       double &beta = (slot[o].second ? bb : ba)[pk];
-      (slot[o].second ? db : da)[pk] = P * (betas[o] - beta);
+      (slot[o].second ? db : da)[pk & pair_ring_] = P * (betas[o] - beta);
       beta = betas[o];
     }
   }
@@ -1231,10 +1232,11 @@ namespace dem
     for (std::size_t k0 = first; k0 < np; k0 += chunk)
     {
       const std::size_t m = std::min(chunk, np - k0);
+      const std::size_t r0 = k0 & pair_ring_; // the chunk's place in the scratch by pair
       const SplitArrays arrays{p.stage.data() + k0, p.i.data() + k0,     p.j.data() + k0,
-                               dr_.data() + k0,     du_.data() + k0,     beta_a_.data() + k0,
+                               dr_.data() + r0,     du_.data() + r0,     beta_a_.data() + k0,
                                beta_b_.data() + k0, dsm_.data(),         dpu_.data(),
-                               dvb_a_.data() + k0,  dvb_b_.data() + k0,  p.s_ij.data() + k0,
+                               dvb_a_.data() + r0,  dvb_b_.data() + r0,  p.s_ij.data() + k0,
                                p.s_ji.data() + k0,  p.t_ij.data() + k0,  p.t_ji.data() + k0,
                                p.q_ij.data() + k0,  p.q_ji.data() + k0};
       split_pairs(arrays, m, two_g, D);
@@ -2008,11 +2010,20 @@ namespace dem
       mapped_.assign(n, 0);
     if (n_contact_pairs_ == 0 && !sequential_passes)
     {
-      if (!schedule_.built_for(n, np))
-        schedule_.build(n, np, p.i.data(), p.j.data());
       static constexpr PassKind kinds[] = {PassKind::elements, PassKind::pairs,
                                            PassKind::elements, PassKind::pairs,
                                            PassKind::elements, PassKind::pairs};
+      if (!schedule_.built_for(n, np))
+      {
+        schedule_.build(n, np, p.i.data(), p.j.data());
+        // a dry run (the schedule depends on the pairs alone): how far apart in the
+        // pairs the passes run, so the size of the ring of scratch by pair
+        schedule_.run(kinds, 6, [](std::size_t, std::size_t, std::size_t) {});
+        pipeline_ring_ = PassSchedule::pair_chunk;
+        while (pipeline_ring_ < 2 * schedule_.pair_span() + PassSchedule::pair_chunk)
+          pipeline_ring_ *= 2;
+      }
+      pair_ring_ = pipeline_ring_ - 1;
       deferred_plastic_.clear();
       defer_plastic_ = true;
       schedule_.run(kinds, 6,
@@ -2047,6 +2058,7 @@ namespace dem
     }
     else
     {
+      pair_ring_ = ~std::size_t(0);
       reset_range(0, n);
       kinematics_range(0, np);
       closure_range(0, n);

@@ -180,6 +180,9 @@ namespace dem
     /// elements the first pass ran ahead of the last one's finished elements (0 if
     /// the passes ran in sequence).
     std::size_t pass_window() const { return n_contact_pairs_ == 0 && !sequential_passes ? schedule_.window() : 0; }
+    /// Pairs the ring of scratch by pair holds while the passes run interleaved
+    /// (0 before the first such force computation)
+    std::size_t pass_ring() const { return pipeline_ring_; }
     /// Rebuilds the contact list now: call it after moving elements other than by
     /// step() (step() bounds the displacements by the drifts it makes).
     void refresh_contacts()
@@ -324,7 +327,7 @@ namespace dem
     double dt_ = 0.0;
 
     // scratch per pair
-    Vec dr_, du_; // this step's length change and shear displacement of each pair
+    Vec dr_, du_; // this step's length change and shear displacement of each pair (pair_ring_)
     // scratch per element
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
@@ -367,7 +370,7 @@ namespace dem
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
     Vec pc_;              // critical damping coefficient of each pair
     Vec beta_a_, beta_b_; // per-side weights of the D terms (1 but on metric and split elements)
-    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j)
+    Vec dvb_a_, dvb_b_;   // this step's P dbeta of each side (metric_ln_j; pair_ring_)
     /// One lattice pair of an element's metric fit (metric_ln_j): the pair and which
     /// end the element is. Its rows (metric_shapes_): psi = M^-1 phi, the pair's row
     /// of the fit's pseudo-inverse (phi = (X^2, 2XY, Y^2) of its reference vector),
@@ -406,6 +409,13 @@ namespace dem
     // cleared by update_topology and load), and the correction's plastic terms that
     // wait for the last return
     PassSchedule schedule_;
+    /// The scratch by pair that one pass writes and a later one reads (dr_, du_,
+    /// dvb_a_, dvb_b_) is used as a ring while the passes run interleaved: pair k at
+    /// k & pair_ring_ (all ones in sequence). The ring holds pipeline_ring_ pairs, a
+    /// power of two at least twice the schedule's pair_span() and a chunk, so a pair's
+    /// entry is read before a later pair's overwrites it, and the entries stay in
+    /// cache instead of going to memory and back each step (2026-12-21).
+    std::size_t pair_ring_ = ~std::size_t(0), pipeline_ring_ = 0;
     std::vector<double> deferred_plastic_;
     bool defer_plastic_ = false;
     std::vector<std::uint64_t> keys_;           // scratch of sync_contacts

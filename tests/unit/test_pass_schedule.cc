@@ -10,6 +10,7 @@
 // periodic in x, with a tabulated hardening curve, the reference face areas, noise
 // with pair damping, and a work to fracture low enough that pairs start breaking
 // (breaking pairs are outside the lattice: the passes then go back to the sequence).
+// The lattice is long enough (40 x 240) that the scratch by pair goes round its ring.
 #include "dem/pass_schedule.h"
 #include "lattice_helpers.h"
 
@@ -161,8 +162,8 @@ namespace
     dem::Material m = test::bronze();
     if (c.table)
       m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
-    test::make_lattice(s, 48, 30, c.periodic_x, false, m, c.plane);
-    test::yield_and_shake(s, 5, c.noise, 300);
+    test::make_lattice(s, 40, 240, c.periodic_x, false, m, c.plane);
+    test::yield_and_shake(s, 5, c.noise, 150);
   }
 } // namespace
 
@@ -202,11 +203,15 @@ TEST(Pipeline, InterleavedPassesEqualTheSequenceBitForBit)
     }
     else
     {
-      // interleaved: rows of 48 elements, three waits of a row (two at a periodic
+      // interleaved: rows of 40 elements, three waits of a row (two at a periodic
       // wrap of x, which joins a row's first element to the next row's last) and a
       // piece each (384 to 448 measured), and never the whole block
       EXPECT_GT(piped.pass_window(), 0u);
-      EXPECT_LE(piped.pass_window(), 3u * (2u * 48u + 86u + 64u));
+      EXPECT_LE(piped.pass_window(), 3u * (2u * 40u + 86u + 64u));
+      // the scratch by pair went round its ring (dr_, du_, dvb_a_, dvb_b_ at k &
+      // pair_ring_): the ring holds fewer pairs than the lattice has
+      EXPECT_GT(piped.pass_ring(), 0u);
+      EXPECT_LT(piped.pass_ring(), piped.p.size() / 2);
     }
     EXPECT_EQ(piped.bonds.breaks_started, seq.bonds.breaks_started);
     for (dem::Vec dem::Elements::*v :
