@@ -221,7 +221,6 @@ namespace dem
     for (Vec *v : {&dr_, &du_})
       v->assign(np, 0.0);
     acc_.assign(n, ElementAccumulators{});
-    acc_b_.assign(n, LeastSquaresSums{});
     for (Vec *v : {&jr_, &p_trial_, &u_trial_, &p_map_, &sy_map_, &dsm_, &dpu_, &map_a_, &map_b_, &tsxx_, &tsyy_, &tsxy_, &tszz_,
                    &lat_tr_, &lat_f_, &lat_trace_})
       v->assign(n, 0.0);
@@ -393,7 +392,7 @@ namespace dem
       const double *q_ij, *q_ji, *s_ij, *s_ji, *t_ij, *t_ji;
       double *r;                 // in: last distance, out: current distance
       double *nx_old, *ny_old;   // out: the normals of the last step (for atan2)
-      double *rx, *ry, *dr, *du, *eps;
+      double *dr, *du, *eps;
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
 
@@ -413,7 +412,7 @@ namespace dem
       const double *__restrict tij = a.t_ij, *__restrict tji = a.t_ji;
       double *__restrict r = a.r, *__restrict nx = a.nx, *__restrict ny = a.ny;
       double *__restrict nxo = a.nx_old, *__restrict nyo = a.ny_old;
-      double *__restrict rxo = a.rx, *__restrict ryo = a.ry, *__restrict dro = a.dr;
+      double *__restrict dro = a.dr;
       double *__restrict duo = a.du, *__restrict epso = a.eps;
       double *__restrict s1o = a.s1, *__restrict t1o = a.t1, *__restrict s2o = a.s2,
                          *__restrict t2o = a.t2;
@@ -449,7 +448,7 @@ namespace dem
         double qa, qb, qsum, inv_den;
         midpoint_arms(two_g, dr, qij[k], qji[k], qa, qb, qsum, inv_den);
         const double du = qsum * dphi - (qa * dth[ea] + qb * dth[eb]);
-        rxo[k] = rx, ryo[k] = ry, dro[k] = dr, duo[k] = du;
+        dro[k] = dr, duo[k] = du;
         nxo[k] = nx0, nyo[k] = ny0;
         nx[k] = nxn, ny[k] = nyn, r[k] = rn;
         // the split without the D terms (the D terms are added in split_pass)
@@ -471,7 +470,7 @@ namespace dem
 
     // The element sums of the pair passes, four at a time (2026-12-21): the fields an
     // end's terms go to are contiguous (ElementAccumulators: a, fxx, fxy, fyy | sxx,
-    // sxy, syx, syy; LeastSquaresSums: bxx, bxy, byx, byy), so each block of four
+    // sxy, syx, syy), so each block of four
     // terms is one or two vector multiplies and one vector add into the element. Every
     // lane does the scalar operations of add_traction / add_fabric (products commute
     // bit for bit) and each field gets its terms in pair order, so bit for bit; the
@@ -496,10 +495,9 @@ namespace dem
       const double *nx, *ny, *wa, *wb;
       const double *s1, *t1, *s2, *t2; // side values (kinematics: the trial's)
       // the kinematics only:
-      const double *eps, *rx, *ry, *xref, *yref, *sij, *sji;
+      const double *eps, *sij, *sji;
       const std::uint8_t *measure; // elements' VolumeMeasure
       double *acc;                 // ElementAccumulators as doubles, stride 8
-      double *accb;                // LeastSquaresSums as doubles, stride 4
       double *r_edge;
     };
 
@@ -539,7 +537,8 @@ namespace dem
     }
 
     /// The sums of kinematics_pass over each element's lattice pairs: the trace and
-    /// fabric terms, the pair-based trace A, the least-squares sums B = sum r (x) X,
+    /// fabric terms, the pair-based trace A (the least-squares sums B = sum r (x) X
+    /// until 2026-12-21; least_squares_sums now, for the elements that read them),
     /// and (trace closure) the trial tractions and r_edge
     template <bool trace_closure>
     DEM_VECTOR_CLONES void lattice_sums(const PairSumArrays &a, std::size_t m, std::uint8_t split)
@@ -567,10 +566,6 @@ namespace dem
         const v4d nn = {eps, nx * nx, nx * ny, ny * ny}; // A, then the fabric F
         add_block(a.acc + 8 * ea, wa * nn);
         add_block(a.acc + 8 * eb, wb * nn);
-        const double rx = a.rx[k], ry = a.ry[k], X = a.xref[k], Y = a.yref[k];
-        const v4d b = v4d{rx, rx, ry, ry} * v4d{X, Y, X, Y};
-        add_block(a.accb + 4 * ea, b);
-        add_block(a.accb + 4 * eb, b);
       }
     }
   } // namespace
@@ -584,7 +579,6 @@ namespace dem
     std::fill_n(e.fy.begin() + k0, m, 0.0);
     std::fill_n(e.torque.begin() + k0, m, 0.0);
     std::fill_n(acc_.begin() + k0, m, ElementAccumulators{});
-    std::fill_n(acc_b_.begin() + k0, m, LeastSquaresSums{});
     if (prm.plane_state == PlaneState::plane_strain)
       std::fill_n(r_edge_.begin() + k0, m, 0.0);
   }
@@ -600,7 +594,7 @@ namespace dem
     // vector loop and the sums (18 kB on the stack). The new normals go to the pairs
     // directly (until 2026-12-13 into the chunk and copied after the atan2 pairs)
     constexpr std::size_t chunk = 256;
-    double nxc[chunk], nyc[chunk], rxc[chunk], ryc[chunk], epsc[chunk];
+    double nxc[chunk], nyc[chunk], epsc[chunk];
     double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
     for (std::size_t k0 = first; k0 < np; k0 += chunk)
     {
@@ -622,8 +616,6 @@ namespace dem
                                  p.r.data() + k0,
                                  nxc,
                                  nyc,
-                                 rxc,
-                                 ryc,
                                  dr_.data() + (k0 & pair_ring_),
                                  du_.data() + (k0 & pair_ring_),
                                  epsc,
@@ -658,17 +650,12 @@ namespace dem
       // 3. the sums over each element's lattice pairs, in pair order (as one loop did)
       PairSumArrays sums = pair_sum_arrays(p, pw_a_, pw_b_, k0);
       sums.s1 = s1c, sums.t1 = t1c, sums.s2 = s2c, sums.t2 = t2c;
-      sums.eps = epsc, sums.rx = rxc, sums.ry = ryc;
-      sums.xref = p.xref.data() + k0, sums.yref = p.yref.data() + k0;
+      sums.eps = epsc;
       sums.sij = p.s_ij.data() + k0, sums.sji = p.s_ji.data() + k0;
       sums.measure = e.volume_measure.data();
       sums.acc = reinterpret_cast<double *>(acc_.data());
-      sums.accb = reinterpret_cast<double *>(acc_b_.data());
       sums.r_edge = r_edge_.data();
-      static_assert(sizeof(LeastSquaresSums) == 4 * sizeof(double) &&
-                        offsetof(LeastSquaresSums, bxx) == 0 &&
-                        offsetof(LeastSquaresSums, byy) == 3 * sizeof(double) &&
-                        offsetof(ElementAccumulators, a) == 0,
+      static_assert(offsetof(ElementAccumulators, a) == 0,
                     "lattice_sums adds to the sums as blocks of four doubles");
       const std::uint8_t split = static_cast<std::uint8_t>(VolumeMeasure::split);
       if (trace_closure)
@@ -979,7 +966,9 @@ namespace dem
           measure = VolumeMeasure::split;
         else
         {
-          const double det_b = acc_b_[k].bxx * acc_b_[k].byy - acc_b_[k].bxy * acc_b_[k].byx;
+          double bxx, bxy, byx, byy;
+          least_squares_sums(k, bxx, bxy, byx, byy);
+          const double det_b = bxx * byy - bxy * byx;
           const double det_r = rxx_[k] * ryy_[k] - rxy_[k] * rxy_[k];
           lnj = std::log(det_b / det_r);
           measure = VolumeMeasure::least_squares;
@@ -1259,7 +1248,40 @@ namespace dem
   void System::reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const
   {
     ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
-    rotate_reference_fabric(ga, gb, gc, acc_b_[k].bxx, acc_b_[k].bxy, acc_b_[k].byx, acc_b_[k].byy);
+    if (isotropic_fabric(ga, gb, gc))
+      return; // (rotate_reference_fabric leaves it; B is not needed)
+    double bxx, bxy, byx, byy;
+    least_squares_sums(k, bxx, bxy, byx, byy);
+    rotate_reference_fabric(ga, gb, gc, bxx, bxy, byx, byy);
+  }
+
+  // B = sum r (x) X over element k's lattice pairs (r the current pair vector, X the
+  // reference one): what the polar rotation of reference_fabric and the least-squares
+  // volume of the closure read, for the few elements that need it (an anisotropic
+  // reference fabric, a failed metric fit). The terms and their order are those the
+  // kinematics' element sums added for every element until 2026-12-21 (the pair vector
+  // as pair_geometry forms it, the element's pairs in pair order), so the same bits;
+  // those sums cost 32 bytes of sums and 48 of reference vectors from memory per
+  // element-step (cachegrind, tests/bench/RESULTS.md). Positions do not change within
+  // a force computation.
+  void System::least_squares_sums(std::size_t k, double &bxx, double &bxy, double &byx,
+                                  double &byy) const
+  {
+    bxx = bxy = byx = byy = 0.0;
+    const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
+    const double hx = lx > 0.0 ? 0.5 * lx : HUGE_VAL, hy = ly > 0.0 ? 0.5 * ly : HUGE_VAL;
+    for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
+    {
+      const std::size_t pk = elem_pairs_[q];
+      if (!in_lattice(p.stage[pk]))
+        continue;
+      const int ea = p.i[pk], eb = p.j[pk];
+      double rx = e.x[eb] - e.x[ea], ry = e.y[eb] - e.y[ea];
+      rx += (rx > hx ? -lx : 0.0) + (rx < -hx ? lx : 0.0); // as pair_geometry
+      ry += (ry > hy ? -ly : 0.0) + (ry < -hy ? ly : 0.0);
+      const double X = p.xref[pk], Y = p.yref[pk];
+      bxx += rx * X, bxy += rx * Y, byx += ry * X, byy += ry * Y;
+    }
   }
 
   // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference

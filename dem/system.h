@@ -224,6 +224,7 @@ namespace dem
     template <class Archive>
     void checkpoint(Archive &ar);
     void reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const;
+    void least_squares_sums(std::size_t k, double &bxx, double &bxy, double &byx, double &byy) const;
     void lattice_add(std::size_t k, int sign);
     double local_energy(const std::vector<std::size_t> &elements);
     // the passes of compute_forces, each over a range of its items (elements or pairs)
@@ -332,8 +333,9 @@ namespace dem
     // per-element accumulators of the pair passes, together so that a pair's
     // scatter touches one or two cache lines per element (measured +3 % plane stress, +7 % plane
     // strain)
-    // (one cache line per element; the least-squares sums apart, in acc_b_: 12 doubles
-    // a stride GCC 12 does not vectorize the return pass's trial over, 2026-12-13)
+    // (one cache line per element; the least-squares sums were apart, 12 doubles being
+    // a stride GCC 12 does not vectorize the return pass's trial over, 2026-12-13, and
+    // are computed where read since 2026-12-21: least_squares_sums)
     struct alignas(64) ElementAccumulators
     {
       double a = 0, fxx = 0, fxy = 0, fyy = 0;   // pair-based trace A, current fabric F
@@ -351,11 +353,6 @@ namespace dem
       }
     };
     std::vector<ElementAccumulators> acc_;
-    struct LeastSquaresSums
-    {
-      double bxx = 0, bxy = 0, byx = 0, byy = 0; // sum x (x) X (least squares)
-    };
-    std::vector<LeastSquaresSums> acc_b_;
     Vec fab_f_, rxx_, rxy_, ryy_;
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, dpu_, map_a_, map_b_, jr_; // dpu_: this step's change of p_uni

@@ -49,7 +49,7 @@ namespace dem
     ar(energy), ar(bonds), ar(record_events), ar(fabric_fallbacks), ar(events), ar(time);
     ar(step_count);
     ar.section("arrays");
-    ar(dr_), ar(du_), ar(acc_), ar(acc_b_);
+    ar(dr_), ar(du_), ar(acc_);
     ar(fab_f_), ar(rxx_), ar(rxy_), ar(ryy_), ar(gxx_), ar(gxy_), ar(gyy_);
     ar(dsm_), ar(dpu_), ar(map_a_), ar(map_b_), ar(jr_), ar(p_trial_), ar(u_trial_), ar(p_map_);
     ar(lat_tr_), ar(lat_f_), ar(lat_trace_), ar(pw_a_), ar(pw_b_), ar(pc_), ar(beta_a_), ar(beta_b_);
