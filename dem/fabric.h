@@ -18,7 +18,7 @@ namespace dem
   inline constexpr double fabric_eigenvalue_cutoff = 0.1;
 
   /// Largest amplification of a uniform side shift that the stress recovery may
-  /// show before the element's current fabric is inverted instead (System::return_pass).
+  /// show before the element's current fabric is inverted instead (System::return_range).
   /// A consistent recovery gives 1; the re-anchor of P at (lambda / K) sigma_m has
   /// the loop gain (lambda / K) tr(P) / 3 <= 0.69 * 2 * limit / 3 < 1 for nu = 0.3.
   inline constexpr double shift_gain_limit = 1.5;

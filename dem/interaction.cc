@@ -1,6 +1,6 @@
 // Contacts, cold welding and dissipative fracture (DESIGN.md 3.2, 3.7, 3.8; the
 // paper's Eqs. 4-7): the pairs that are not plainly linked. The linked pairs take
-// the fast path of System::correction_force_pass; everything else comes here.
+// the fast path of System::correction_range; everything else comes here.
 //
 // Choices made here (docs/dem_bonds.md has the reasons and the measurements):
 // - Contact face area S0, not the overlap chord of the inscribed disks (DESIGN's
@@ -290,7 +290,7 @@ namespace dem
   // a pair that is not plainly linked.
   void System::interaction_pair(std::size_t k)
   {
-    // never a linked pair (correction_force_pass takes those): no volumetric parts
+    // never a linked pair (correction_range takes those): no volumetric parts
     // P, U on the sides
     std::uint8_t stage = p.stage[k];
     if (!active_[k])
@@ -312,7 +312,7 @@ namespace dem
       // 1e14 Pa in tension while its pairs were 10-13 % overlapped
       dwa = correct_side(a, nx, ny, sa, ta, false);
       dwb = correct_side(b, nx, ny, sb, tb, false);
-      // backward-Euler dissipation, as for linked pairs (System::correction_force_pass;
+      // backward-Euler dissipation, as for linked pairs (System::correction_range;
       // plane stress too since 2026-12-13)
       // the mismatch the next split removes, weighted as the pair stores energy: a
       // partial pair keeps k of its bonded shear (and of its tension); with full

@@ -334,7 +334,7 @@ namespace dem
           gyy_[el] += sg * w * ryy * il2;
       if (nlinked_[el] == 0)
         fab_f_[el] = rxx_[el] = rxy_[el] = ryy_[el] = gxx_[el] = gxy_[el] = gyy_[el] = 0.0;
-      // what volume_closure_pass asks of these sums every step, in one byte
+      // what closure_range asks of these sums every step, in one byte
       fabric_class_[el] =
           static_cast<std::uint8_t>((rxx_[el] * ryy_[el] - rxy_[el] * rxy_[el] > 0.0 ? 1 : 0) |
                                     (isotropic_fabric(gxx_[el], gxy_[el], gyy_[el]) ? 2 : 0));
@@ -396,10 +396,10 @@ namespace dem
       double *s1, *t1, *s2, *t2; // trial side values of the trace closure (plane strain)
     };
 
-    /// The arithmetic of kinematics_pass for np pairs of any stage (what only
+    /// The arithmetic of kinematics_range for np pairs of any stage (what only
     /// lattice pairs use is computed for all and ignored for the others): no scatter
     /// and no branch, so that the compiler vectorizes it. Returns the number of pairs
-    /// whose rotation left the series (kinematics_pass gives them atan2).
+    /// whose rotation left the series (kinematics_range gives them atan2).
     /// Periodic lengths lx, ly are 0 in a direction that is not periodic.
     template <bool trace_closure>
     DEM_VECTOR_CLONES std::size_t pair_geometry(const PairGeometryArrays &a, std::size_t np,
@@ -451,7 +451,7 @@ namespace dem
         dro[k] = dr, duo[k] = du;
         nxo[k] = nx0, nyo[k] = ny0;
         nx[k] = nxn, ny[k] = nyn, r[k] = rn;
-        // the split without the D terms (the D terms are added in split_pass)
+        // the split without the D terms (the D terms are added in split_range)
         epso[k] = two_g * dr / qsum;
         if constexpr (trace_closure)
         {
@@ -536,7 +536,7 @@ namespace dem
       }
     }
 
-    /// The sums of kinematics_pass over each element's lattice pairs: the trace and
+    /// The sums of kinematics_range over each element's lattice pairs: the trace and
     /// fabric terms, the pair-based trace A (the least-squares sums B = sum r (x) X
     /// until 2026-12-21; least_squares_sums now, for the elements that read them),
     /// and (trace closure) the trial tractions and r_edge
@@ -557,7 +557,7 @@ namespace dem
           tx = a.s2[k] * nx - a.t2[k] * ny, ty = a.s2[k] * ny + a.t2[k] * nx;
           add_block(a.acc + 8 * eb + 4, wb * n2 * v4d{tx, ty, tx, ty});
           // the trace the split's repair of side mismatch moves across a pair whose
-          // other end is not a split element (volume_closure_pass)
+          // other end is not a split element (closure_range)
           if (a.measure[eb] != split)
             a.r_edge[ea] += wa * (a.s1[k] - a.sij[k] - eps);
           if (a.measure[ea] != split)
@@ -1112,7 +1112,7 @@ namespace dem
       e.szz[k] += dszz;
     }
     // the Eq. 1 tensors S, which the split's sums give anew (the closure read the
-    // trial's; until 2026-12-21 a fill at the start of split_pass)
+    // trial's; until 2026-12-21 a fill at the start of split_range)
     for (std::size_t k = k0; k < k1; ++k)
       acc_[k].sxx = acc_[k].sxy = acc_[k].syx = acc_[k].syy = 0.0;
   }
@@ -1159,11 +1159,11 @@ namespace dem
       const std::uint8_t *stage;
       const std::int32_t *i, *j;
       const double *dr, *du, *beta_a, *beta_b, *dsm, *dpu;
-      double *dvb_a, *dvb_b; // read, then zeroed (volume_closure_pass)
+      double *dvb_a, *dvb_b; // written by the closure (metric_ln_j), read, then zeroed here
       double *s_ij, *s_ji, *t_ij, *t_ji, *q_ij, *q_ji; // updated on lattice pairs only
     };
 
-    /// The arithmetic of split_pass (Newton's third law for the new totals, DESIGN.md
+    /// The arithmetic of split_range (Newton's third law for the new totals, DESIGN.md
     /// 3.3) on every pair, applied to the lattice pairs only: no scatter and no
     /// branch, so that it vectorizes
     DEM_VECTOR_CLONES void split_pairs(const SplitArrays &a, std::size_t np, double two_g, double D)
@@ -1183,7 +1183,7 @@ namespace dem
         const bool lattice = stage[k] == static_cast<std::uint8_t>(PairStage::linked);
         const double q0a = qij[k], q0b = qji[k];
         const double dr = drv[k], du = duv[k];
-        double qa, qb, qsum, inv_den; // midpoint arms, as in kinematics_pass
+        double qa, qb, qsum, inv_den; // midpoint arms, as in kinematics_range
         midpoint_arms(two_g, dr, q0a, q0b, qa, qb, qsum, inv_den);
         // the D terms: beta P, the uniform part U and P dbeta (split and metric closures)
         const double da = D * dsm[pi[k]] * ba[k] + dpu[pi[k]] + dva[k];
@@ -1304,7 +1304,7 @@ namespace dem
     }
   }
 
-  // The trial of return_pass for the elements element_trials does not take: the
+  // The trial of return_range for the elements element_trials does not take: the
   // reference fabric turned with the element, the pseudo-inverse, the guard. False
   // for an element with no fabric (its stress is zero; no return).
   bool System::return_trial_slow(std::size_t k, double &Pxx, double &Pyy, double &Pxy)
@@ -1413,7 +1413,7 @@ namespace dem
       if (a != 0.0 || b != 1.0)
       {
         // dissipation = drop of elastic_energy() under the maps: the element terms
-        // here, the pair springs in correction_force_pass
+        // here, the pair springs in correction_range
         // the radial return is isochoric: in plane strain it leaves the volumetric
         // part P = lambda tr(eps_e) of the sides alone and scales their spring parts;
         // in plane stress the trial carries the plastic area change into P and the
@@ -1461,7 +1461,7 @@ namespace dem
                           (volumetric_energy_density(k, p0, u, tszz_[k]) -
                            volumetric_energy_density(k, p1, u1, szz));
         // P as the map left it, before the re-anchor: the backward-Euler booking of the
-        // pair springs (correction_force_pass) takes the energy of the correction
+        // pair springs (correction_range) takes the energy of the correction
         // from the map alone
         p_map_[k] = p0 + padd;
         e.p_side[k] = p1;
@@ -1481,11 +1481,11 @@ namespace dem
       double *tsxx, *tsyy, *tsxy, *tszz, *pxx, *pyy, *pxy, *seq;
       double *fast;
     };
-    /// Offsets in System::ElementAccumulators (checked in return_pass)
+    /// Offsets in System::ElementAccumulators (checked in return_range)
     constexpr std::size_t acc_stride = 8, acc_fxx = 1, acc_fxy = 2, acc_fyy = 3, acc_sxx = 4,
                           acc_sxy = 5, acc_syx = 6, acc_syy = 7;
 
-    /// The common case of return_pass's trial for n elements, vectorized: an isotropic
+    /// The common case of return_range's trial for n elements, vectorized: an isotropic
     /// reference fabric (rotate_reference_fabric leaves it), a fabric with both
     /// eigenvalues above the cut-off (fabric_pseudo_inverse is the inverse) and a
     /// shift gain within the limit. fast[k] says whether element k is such a case;
@@ -1700,7 +1700,7 @@ namespace dem
 
     /// The arithmetic of apply_pair_force for a linked pair (the mean of both sides
     /// times face_area(k, weight), pair damping with its tangential part) for np
-    /// pairs of any stage (correction_force_pass uses the linked ones): no scatter and
+    /// pairs of any stage (correction_range uses the linked ones): no scatter and
     /// no branch, so that the compiler vectorizes it; the same operations in the same
     /// order as the scalar form, so the results are bit for bit those of one loop.
     template <bool current_areas, bool damping>
@@ -1754,7 +1754,7 @@ namespace dem
       double *sa, *sb, *ta, *tb, *dwa, *dwb, *plc;
     };
 
-    /// Step 1 of correction_force_pass on the listed pairs (at least one end mapped):
+    /// Step 1 of correction_range on the listed pairs (at least one end mapped):
     /// the sides under the ends' maps, the plastic work of each side, and the energy
     /// the maps dissipate in the pair's springs (plc), with no scatter and no branch,
     /// so that it vectorizes (2026-12-21; until then a scalar loop over the pairs with
@@ -2011,9 +2011,10 @@ namespace dem
   // to the next: the same bits (Pipeline.* tests). What makes it so:
   //  - each pass reads, of other items than its own, only what the passes before it
   //    wrote: a pair its two elements, an element its pairs, and in the closure
-  //    (stored_pair_energy) the P and U of its neighbours, which the closure itself
-  //    writes in element order and later passes only once the element's closure is
-  //    done (a neighbour's return waits for the split of their pair);
+  //    (stored_pair_energy, pair_j) the P, U and J R of its neighbours and their
+  //    pairs' weights and arms, which the closure itself writes in element order and
+  //    later passes only once the element's closure is done (a neighbour's return
+  //    waits for the split of their pair, and so do the split and the correction);
   //  - the fills a pass made at its start over all elements are made per element
   //    where nothing reads them any more or yet: reset_range for the pair sums and
   //    the forces, the closure for the S tensors the split sums anew;
@@ -2048,6 +2049,7 @@ namespace dem
       pair_ring_ = pipeline_ring_ - 1;
       deferred_plastic_.clear();
       defer_plastic_ = true;
+      ++interleaved_force_computations;
       schedule_.run(kinds, 6,
                     [&](std::size_t pass, std::size_t begin, std::size_t end)
                     {
@@ -2081,6 +2083,7 @@ namespace dem
     else
     {
       pair_ring_ = ~std::size_t(0);
+      defer_plastic_ = false; // (also if an interleaved run was left by an exception)
       reset_range(0, n);
       kinematics_range(0, np);
       closure_range(0, n);

@@ -139,7 +139,7 @@ namespace dem
     void pair_force(std::size_t k, double &fx, double &fy) const;
     bool record_events = false;
     /// element-steps whose stress recovery fell back to the current fabric (the
-    /// reference fabric would have amplified a uniform side shift; return_pass)
+    /// reference fabric would have amplified a uniform side shift; return_range)
     std::size_t fabric_fallbacks = 0;
     std::vector<BondEvent> events;
     double time = 0.0;
@@ -169,7 +169,7 @@ namespace dem
     /// elements compute their rows anew, to the same bits. Tests set both to 0.
     std::size_t metric_table_per_element = 48, metric_table_slack = 4096;
     /// Test switch: the return maps on the mapped linked pairs' sides (step 1 of
-    /// correction_force_pass) by the scalar formulas, pair by pair (correct_side,
+    /// correction_range) by the scalar formulas, pair by pair (correct_side,
     /// pair_spring_energy, pair_j), instead of the vectorized map_sides; the same bits
     /// (CorrectionPass.* tests).
     bool scalar_side_maps = false;
@@ -180,6 +180,8 @@ namespace dem
     /// elements the first pass ran ahead of the last one's finished elements (0 if
     /// the passes ran in sequence).
     std::size_t pass_window() const { return n_contact_pairs_ == 0 && !sequential_passes ? schedule_.window() : 0; }
+    /// Force computations whose passes ran interleaved (a diagnostic, not archived)
+    std::size_t interleaved_force_computations = 0;
     /// Pairs the ring of scratch by pair holds while the passes run interleaved
     /// (0 before the first such force computation)
     std::size_t pass_ring() const { return pipeline_ring_; }
@@ -300,7 +302,7 @@ namespace dem
     }
     double correct_side(int el, double nx, double ny, double &sig, double &tau,
                         bool shift = true) const;
-    /// Step 1 of correction_force_pass for the linked pair k by the scalar formulas
+    /// Step 1 of correction_range for the linked pair k by the scalar formulas
     /// (scalar_side_maps): the sides under the maps, their plastic work, the energy plc
     void scalar_side_map(std::size_t k, double &sa, double &sb, double &ta, double &tb,
                          double &dwa, double &dwb, double &plc) const;
@@ -357,11 +359,11 @@ namespace dem
     Vec gxx_, gxy_, gyy_;
     Vec dsm_, dpu_, map_a_, map_b_, jr_; // dpu_: this step's change of p_uni
     /// this step's map of element k is not the identity (map_a_ != 0 or map_b_ != 1;
-    /// set by return_pass, read by the correction: two byte loads a pair, not four doubles)
+    /// set by return_range, read by the correction: two byte loads a pair, not four doubles)
     std::vector<std::uint8_t> mapped_;
     Vec p_trial_, u_trial_, p_map_;      // P and U before the return, P after the map (of mapped_ elements only)
     /// sigma_y at the element's eps_p after its return (of mapped_ elements only; the
-    /// correction's plastic work of the sides, map_sides in correction_force_pass)
+    /// correction's plastic work of the sides, map_sides in correction_range)
     Vec sy_map_;
     Vec lat_tr_, lat_f_, lat_trace_; // lattice-only traces of the trace closure
     Vec pw_a_, pw_b_;     // Eq. 1 weights of the two ends of each pair
@@ -386,7 +388,7 @@ namespace dem
     void clear_metric_cache();
     std::vector<std::uint8_t> metric_n_;   // lattice pairs of each element's fit
     std::vector<std::uint8_t> metric_ok_; // 0: metric_slots_ to compute, 1: valid, 2: degenerate
-    Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_pass)
+    Vec r_edge_; // trace the repair moves across pairs to non-split elements (kinematics_range)
     std::vector<std::size_t> elem_pair_start_, elem_pairs_; // pairs of each element (CSR)
     std::vector<std::size_t> mixed_pairs_; // linked pairs whose weight differs from an end's
     Vec tsxx_, tsyy_, tsxy_, tszz_;                         // trial stress of the return

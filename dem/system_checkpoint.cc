@@ -48,7 +48,10 @@ namespace dem
     ar.section("counters");
     ar(energy), ar(bonds), ar(record_events), ar(fabric_fallbacks), ar(events), ar(time);
     ar(step_count);
-    ar.section("arrays");
+    // (the section's name changes with its contents, so that a checkpoint of an
+    // older layout stops with the message of another version: 2026-12-21, the
+    // least-squares sums left the arrays)
+    ar.section("arrays 2026-12-21");
     ar(dr_), ar(du_), ar(acc_);
     ar(fab_f_), ar(rxx_), ar(rxy_), ar(ryy_), ar(gxx_), ar(gxy_), ar(gyy_);
     ar(dsm_), ar(dpu_), ar(map_a_), ar(map_b_), ar(jr_), ar(p_trial_), ar(u_trial_), ar(p_map_);

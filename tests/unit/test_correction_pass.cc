@@ -1,5 +1,5 @@
 // The return maps on the sides of the mapped linked pairs (step 1 of
-// System::correction_force_pass) run vectorized over a list of those pairs
+// System::correction_range) run vectorized over a list of those pairs
 // (map_sides: an end whose map is the identity computes its correction too and keeps
 // its sides by a select). System::scalar_side_maps runs them by the scalar formulas
 // instead, pair by pair (correct_side, pair_spring_energy, pair_j), as the pass did

@@ -55,7 +55,7 @@ namespace
     fabric_of({0.0, pi / 3}, pi / 2, fa, fb, fc);
     const double gain = dem::shift_gain(dem::fabric_pseudo_inverse(ga, gb, gc), fa, fb, fc);
     EXPECT_NEAR(gain, 3.0, 1e-12);
-    EXPECT_GT(gain, dem::shift_gain_limit); // the guard of return_pass would catch it
+    EXPECT_GT(gain, dem::shift_gain_limit); // the guard of return_range would catch it
     // B = sum r (x) X with r = R X, X = (cos t, sin t) (unit length is enough)
     double bxx = 0, bxy = 0, byx = 0, byy = 0;
     for (const double t : {0.0, pi / 3})

@@ -74,7 +74,9 @@ namespace
     s.build(g.n, np, g.i.data(), g.j.data());
     EXPECT_TRUE(s.built_for(g.n, np));
     std::vector<std::size_t> done(kinds.size(), 0);
-    std::size_t calls = 0;
+    std::size_t calls = 0, span = 0;
+    const auto first_pairs = std::find(kinds.begin(), kinds.end(), PassKind::pairs);
+    const auto last_pairs = std::find(kinds.rbegin(), kinds.rend(), PassKind::pairs);
     bool ok = true;
     s.run(kinds.data(), kinds.size(),
           [&](std::size_t pass, std::size_t begin, std::size_t end)
@@ -97,8 +99,14 @@ namespace
                     ok = ok && k < before;
               }
             done[pass] = end;
+            // how far the first pair pass is ahead of the last (the ring of scratch
+            // by pair is sized from pair_span)
+            if (first_pairs != kinds.end())
+              span = std::max(span, done[first_pairs - kinds.begin()] -
+                                        done[kinds.size() - 1 - (last_pairs - kinds.rbegin())]);
           });
     EXPECT_TRUE(ok);
+    EXPECT_EQ(span, s.pair_span());
     for (std::size_t p = 0; p < kinds.size(); ++p)
       EXPECT_EQ(done[p], kinds[p] == PassKind::elements ? g.n : np) << "pass " << p;
     if (g.n > 0 && (np > 0 || std::count(kinds.begin(), kinds.end(), PassKind::elements) > 0))
@@ -195,11 +203,15 @@ TEST(Pipeline, InterleavedPassesEqualTheSequenceBitForBit)
     EXPECT_GT(plastic, n / 2);
     EXPECT_GT(piped.energy.plastic, 0.0);
     EXPECT_EQ(seq.pass_window(), 0u);
+    EXPECT_EQ(seq.interleaved_force_computations, 0u);
+    // the interleaved passes ran (in the breaking cases too, before the first break)
+    EXPECT_GT(piped.interleaved_force_computations, 0u);
     if (c.w_fract < 2e6)
     {
       // breaking pairs leave the lattice: the last steps ran in sequence
       EXPECT_GT(piped.bonds.breaks_started, 0u);
       EXPECT_EQ(piped.pass_window(), 0u);
+      EXPECT_LT(piped.interleaved_force_computations, piped.step_count);
     }
     else
     {

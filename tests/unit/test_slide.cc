@@ -295,7 +295,7 @@ namespace
       // 1 %, the issue-2 limit for plasticity in a tension test, at every row that has
       // done plastic work. Measured: plane stress worst row 0.62 % (-0.03 % at the
       // end); plane strain 0.31 % (0.17 % at the end) since least-squares elements
-      // re-anchor a P that has come loose from the mean stress (System::return_pass;
+      // re-anchor a P that has come loose from the mean stress (System::return_range;
       // 2.06 % before, when P ratcheted on strongly distorted full neighbourhoods)
       EXPECT_LT(worst, 0.01);
     }
