@@ -50,6 +50,21 @@ namespace test
       s.step();
   }
 
+  /// The switches of a yielding-lattice case of the bit-for-bit tests (CorrectionPass,
+  /// Pipeline) set on s, and its material: the bronze, with a tabulated hardening
+  /// curve if asked
+  inline dem::Material yielding_case(dem::System &s, dem::FaceArea areas, double w_fract,
+                                     double damping, bool table)
+  {
+    s.prm.face_area = areas;
+    s.prm.interaction.w_fract = w_fract;
+    s.prm.damping_ratio = damping;
+    dem::Material m = bronze();
+    if (table)
+      m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
+    return m;
+  }
+
   /// Two arrays equal byte for byte (no tolerance: for claims of identity).
   inline bool same_bits(const std::vector<double> &a, const std::vector<double> &b)
   {

@@ -37,12 +37,7 @@ namespace
   void drive(dem::System &s, const Case &c, bool scalar)
   {
     s.scalar_side_maps = scalar;
-    s.prm.face_area = c.areas;
-    s.prm.interaction.w_fract = c.w_fract;
-    s.prm.damping_ratio = c.damping;
-    dem::Material m = test::bronze();
-    if (c.table)
-      m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
+    const dem::Material m = test::yielding_case(s, c.areas, c.w_fract, c.damping, c.table);
     test::make_lattice(s, 24, 20, false, false, m, c.plane);
     // sides prestrained past yield (as bench_dem_lattice) and velocity noise: some
     // elements go on yielding, others unload, so pairs with one mapped end, with

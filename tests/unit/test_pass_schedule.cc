@@ -164,12 +164,7 @@ namespace
   void drive(dem::System &s, const Case &c, bool sequential)
   {
     s.sequential_passes = sequential;
-    s.prm.face_area = c.areas;
-    s.prm.interaction.w_fract = c.w_fract;
-    s.prm.damping_ratio = c.damping;
-    dem::Material m = test::bronze();
-    if (c.table)
-      m.hardening_table = {{0.0, 360e6}, {0.002, 380e6}, {0.01, 420e6}, {0.05, 470e6}};
+    const dem::Material m = test::yielding_case(s, c.areas, c.w_fract, c.damping, c.table);
     test::make_lattice(s, 40, 240, c.periodic_x, false, m, c.plane);
     test::yield_and_shake(s, 5, c.noise, 150);
   }
