@@ -526,7 +526,13 @@ namespace dem
         p.xref[k] = p.r[k] * p.nx[k];
         p.yref[k] = p.r[k] * p.ny[k];
         lattice_add(k, 1);
-        --n_contact_pairs_;
+        if (--n_contact_pairs_ == 0)
+          // the last pair outside the lattice: contact_pass, which renews the contact
+          // fabric each step, has nothing to do from now on, so clear it here (until
+          // 2026-12-21 the last step's stayed in the returns' fabric until the next
+          // contact rebuild; Bonds.ALastWeldCompletingLeavesNoContactFabric)
+          for (Vec *v : {&cgxx_, &cgxy_, &cgyy_})
+            std::fill(v->begin(), v->end(), 0.0);
         {
           // joining the lattice, the sides take up the elements' volumetric part
           const double pbar = pair_pbar(k, e.p_side[p.i[k]], e.p_side[p.j[k]],

@@ -402,6 +402,47 @@ namespace
     EXPECT_LT(worst_e, 0.01);
   }
 
+  // When the last pair outside the lattice joins it (a weld completes and no other
+  // contact is left), the contact fabric of the step before must not stay in the
+  // elements' stress recovery: contact_pass, which renews it, has nothing to do without
+  // contact pairs (found in review, 2026-12-21: it stayed until the next contact
+  // rebuild). Two elements collide, weld and link; from then on a step must give the
+  // bits of a copy whose topology was rebuilt afresh (update_topology, which clears
+  // the contact fabric; with one pair per element every other sum it rebuilds is the
+  // same single term).
+  TEST_P(Bonds, ALastWeldCompletingLeavesNoContactFabric)
+  {
+    dem::System s;
+    s.material = test::bronze();
+    s.prm.plane_state = GetParam();
+    auto &ip = s.prm.interaction;
+    ip.weld_w0 = ip.weld_w1 = 2e5; // the weld completes within the impact
+    ip.fracture = false;           // and stays
+    const dem::HexGeometry g(s.prm.element_size, s.material.density);
+    const double d = g.d;
+    s.box.lx = s.box.ly = 1.0; // free space
+    s.box.periodic_x = s.box.periodic_y = false;
+    dem::add_hex_block(s.e, 1, 1, 10 * d, 10 * d, g, dem::Origin::lower);
+    dem::add_hex_block(s.e, 1, 1, 10 * d, 11.02 * d, g, dem::Origin::upper);
+    dem::link_neighbours(s.e, s.p, s.box, g, true);
+    const double v = 20.0; // each element; sigma ~ rho c_p v = 700 MPa at the impact
+    s.e.vy[0] = v, s.e.vy[1] = -v;
+    s.setup();
+    std::size_t it = 0;
+    for (; it < 20000 && !(s.pair_counts().linked == 1 && s.p.size() == 1); ++it)
+      s.step();
+    ASSERT_EQ(s.pair_counts().linked, 1u) << "the weld did not complete in " << it << " steps: welding " << s.pair_counts().welding << ", unlinked " << s.pair_counts().unlinked << ", k_link " << (s.p.size() ? s.p.k_link[0] : -1.0);
+    ASSERT_EQ(s.p.size(), 1u);
+    ASSERT_EQ(s.bonds.welds_completed, 1u);
+    dem::System fresh = s;
+    fresh.update_topology();
+    for (int k = 0; k < 20; ++k)
+      s.step(), fresh.step();
+    for (dem::Vec dem::Elements::*a : {&dem::Elements::sxx, &dem::Elements::syy,
+                                       &dem::Elements::sxy, &dem::Elements::y, &dem::Elements::vy})
+      EXPECT_TRUE(test::same_bits(s.e.*a, fresh.e.*a));
+  }
+
   INSTANTIATE_TEST_SUITE_P(PlaneState, Bonds,
                            ::testing::Values(PlaneState::plane_stress, PlaneState::plane_strain));
 } // namespace
