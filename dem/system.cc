@@ -382,6 +382,21 @@ namespace dem
       inv_den = 1.0 / (two_g * qsum);
     }
 
+    /// The periods of a box, 0 in a direction that is not periodic
+    inline void periods(const Box &b, double &lx, double &ly)
+    {
+      lx = b.periodic_x ? b.lx : 0.0, ly = b.periodic_y ? b.ly : 0.0;
+    }
+    /// Half a period, infinite where there is none (l = 0: the image shift is then 0)
+    inline double half_period(double l) { return l > 0.0 ? 0.5 * l : HUGE_VAL; }
+    /// Box::nearest_image in a form the vectorizer takes (the same sums), for the
+    /// periods lx, ly and their halves hx, hy
+    inline void image_shift(double &rx, double &ry, double lx, double ly, double hx, double hy)
+    {
+      rx += (rx > hx ? -lx : 0.0) + (rx < -hx ? lx : 0.0);
+      ry += (ry > hy ? -ly : 0.0) + (ry < -hy ? ly : 0.0);
+    }
+
     /// Inputs and outputs of pair_geometry: per-pair arrays from the chunk's first pair
     /// (x, y, dtheta by element)
     struct PairGeometryArrays
@@ -416,8 +431,7 @@ namespace dem
       double *__restrict duo = a.du, *__restrict epso = a.eps;
       double *__restrict s1o = a.s1, *__restrict t1o = a.t1, *__restrict s2o = a.s2,
                          *__restrict t2o = a.t2;
-      // half periods (infinite where not periodic: the image shift is then 0)
-      const double hx = lx > 0.0 ? 0.5 * lx : HUGE_VAL, hy = ly > 0.0 ? 0.5 * ly : HUGE_VAL;
+      const double hx = half_period(lx), hy = half_period(ly);
       std::size_t outside = 0;
       // no store aliases a load (GCC ignores __restrict on these locals)
 #pragma GCC ivdep
@@ -425,9 +439,7 @@ namespace dem
       {
         const int ea = pi[k], eb = pj[k];
         double rx = x[eb] - x[ea], ry = y[eb] - y[ea];
-        // Box::nearest_image in a form the vectorizer takes (the same sums)
-        rx += (rx > hx ? -lx : 0.0) + (rx < -hx ? lx : 0.0);
-        ry += (ry > hy ? -ly : 0.0) + (ry < -hy ? ly : 0.0);
+        image_shift(rx, ry, lx, ly, hx, hy);
         const double rn = std::sqrt(rx * rx + ry * ry);
         const double inv = 1.0 / rn;
         const double nxn = rx * inv, nyn = ry * inv;
@@ -583,22 +595,33 @@ namespace dem
       std::fill_n(r_edge_.begin() + k0, m, 0.0);
   }
 
-  // The pair kinematics of pairs [first, np) (first a multiple of the chunk)
-  void System::kinematics_range(std::size_t first, std::size_t np)
+  // The traces (plane strain) and the returns of elements [k0, k1): one piece of the
+  // interleaved passes (contact_pass, between them in the sequence, has no contact
+  // pairs to see there)
+  void System::traces_return_range(std::size_t k0, std::size_t k1)
+  {
+    if (prm.plane_state == PlaneState::plane_strain)
+      traces_range(k0, k1);
+    return_range(k0, k1);
+  }
+
+  // The pair kinematics of pairs [first, last) (first a multiple of the chunk)
+  void System::kinematics_range(std::size_t first, std::size_t last)
   {
     const double two_g = 2.0 * mc_.G;
     const bool trace_closure = prm.plane_state == PlaneState::plane_strain;
-    const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
+    double lx, ly;
+    periods(box, lx, ly);
     // chunks of pairs: what stays within the pass (the old normals for the atan2
-    // pairs, the pair vectors, eps, the trial side values) lives in L1 between the
-    // vector loop and the sums (18 kB on the stack). The new normals go to the pairs
+    // pairs, eps, the trial side values) lives in L1 between the vector loop and the
+    // sums (14 kB on the stack). The new normals go to the pairs
     // directly (until 2026-12-13 into the chunk and copied after the atan2 pairs)
     constexpr std::size_t chunk = 256;
     double nxc[chunk], nyc[chunk], epsc[chunk];
     double s1c[chunk], t1c[chunk], s2c[chunk], t2c[chunk];
-    for (std::size_t k0 = first; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < last; k0 += chunk)
     {
-      const std::size_t m = std::min(chunk, np - k0);
+      const std::size_t m = std::min(chunk, last - k0);
       // 1. the arithmetic of the chunk's pairs, vectorized (pair_geometry)
       const PairGeometryArrays g{p.i.data() + k0,
                                  p.j.data() + k0,
@@ -1210,17 +1233,17 @@ namespace dem
     }
   } // namespace
 
-  // The split of pairs [first, np) (first a multiple of the chunk) and their sums
-  void System::split_range(std::size_t first, std::size_t np)
+  // The split of pairs [first, last) (first a multiple of the chunk) and their sums
+  void System::split_range(std::size_t first, std::size_t last)
   {
     const double two_g = 2.0 * mc_.G, D = mc_.D;
     // in chunks of 256 pairs (2026-12-21): the split, then the element sums while the
     // chunk's side values are in L1 (until then a second pass over all pairs read them
     // again: cachegrind, tests/bench/RESULTS.md)
     constexpr std::size_t chunk = 256;
-    for (std::size_t k0 = first; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < last; k0 += chunk)
     {
-      const std::size_t m = std::min(chunk, np - k0);
+      const std::size_t m = std::min(chunk, last - k0);
       const std::size_t r0 = k0 & pair_ring_; // the chunk's place in the scratch by pair
       const SplitArrays arrays{p.stage.data() + k0, p.i.data() + k0,     p.j.data() + k0,
                                dr_.data() + r0,     du_.data() + r0,     beta_a_.data() + k0,
@@ -1268,8 +1291,9 @@ namespace dem
                                   double &byy) const
   {
     bxx = bxy = byx = byy = 0.0;
-    const double lx = box.periodic_x ? box.lx : 0.0, ly = box.periodic_y ? box.ly : 0.0;
-    const double hx = lx > 0.0 ? 0.5 * lx : HUGE_VAL, hy = ly > 0.0 ? 0.5 * ly : HUGE_VAL;
+    double lx, ly;
+    periods(box, lx, ly);
+    const double hx = half_period(lx), hy = half_period(ly);
     for (std::size_t q = elem_pair_start_[k]; q < elem_pair_start_[k + 1]; ++q)
     {
       const std::size_t pk = elem_pairs_[q];
@@ -1277,8 +1301,7 @@ namespace dem
         continue;
       const int ea = p.i[pk], eb = p.j[pk];
       double rx = e.x[eb] - e.x[ea], ry = e.y[eb] - e.y[ea];
-      rx += (rx > hx ? -lx : 0.0) + (rx < -hx ? lx : 0.0); // as pair_geometry
-      ry += (ry > hy ? -ly : 0.0) + (ry < -hy ? ly : 0.0);
+      image_shift(rx, ry, lx, ly, hx, hy); // as pair_geometry
       const double X = p.xref[pk], Y = p.yref[pk];
       bxx += rx * X, bxy += rx * Y, byx += ry * X, byy += ry * Y;
     }
@@ -1846,7 +1869,7 @@ namespace dem
   // added in the order it was before.
   // (flatten: the helpers of the scalar parts inlined; callgrind bench_dem_lattice 96
   // 20, when step 1 was scalar: -4 % instructions, bit for bit)
-  __attribute__((flatten)) void System::correction_range(std::size_t first, std::size_t np)
+  __attribute__((flatten)) void System::correction_range(std::size_t first, std::size_t last)
   {
     const InteractionParameters &ip = prm.interaction;
     const bool areas = current_areas(), damping = prm.damping_ratio > 0.0;
@@ -1861,9 +1884,9 @@ namespace dem
     double msa[chunk], msb[chunk], mta[chunk], mtb[chunk];
     double mwa[chunk], mwb[chunk], mplc[chunk];
     const double G = mc_.G;
-    for (std::size_t k0 = first; k0 < np; k0 += chunk)
+    for (std::size_t k0 = first; k0 < last; k0 += chunk)
     {
-      const std::size_t m = std::min(chunk, np - k0);
+      const std::size_t m = std::min(chunk, last - k0);
       // 1. the mapped linked pairs' sides: listed, mapped (map_sides), written back
       std::size_t nm = 0;
       for (std::size_t o = 0; o < m; ++o)
@@ -2050,32 +2073,11 @@ namespace dem
       deferred_plastic_.clear();
       defer_plastic_ = true;
       ++interleaved_force_computations;
-      schedule_.run(kinds, 6,
-                    [&](std::size_t pass, std::size_t begin, std::size_t end)
-                    {
-                      switch (pass)
-                      {
-                        case 0:
-                          reset_range(begin, end);
-                          break;
-                        case 1:
-                          kinematics_range(begin, end);
-                          break;
-                        case 2:
-                          closure_range(begin, end);
-                          break;
-                        case 3:
-                          split_range(begin, end);
-                          break;
-                        case 4:
-                          if (plane_strain)
-                            traces_range(begin, end);
-                          return_range(begin, end);
-                          break;
-                        default:
-                          correction_range(begin, end);
-                      }
-                    });
+      static constexpr void (System::*passes[])(std::size_t, std::size_t) = {
+          &System::reset_range,  &System::kinematics_range,      &System::closure_range,
+          &System::split_range, &System::traces_return_range, &System::correction_range};
+      schedule_.run(kinds, 6, [this](std::size_t pass, std::size_t begin, std::size_t end)
+                    { (this->*passes[pass])(begin, end); });
       defer_plastic_ = false;
       for (double w : deferred_plastic_)
         energy.plastic += w;

@@ -231,7 +231,7 @@ namespace dem
     double local_energy(const std::vector<std::size_t> &elements);
     // the passes of compute_forces, each over a range of its items (elements or pairs)
     void reset_range(std::size_t k0, std::size_t k1);
-    void kinematics_range(std::size_t first, std::size_t np);
+    void kinematics_range(std::size_t first, std::size_t last);
     void closure_range(std::size_t k0, std::size_t k1);
     bool metric_ln_j(std::size_t k, double &lnj);
     /// metric_ln_j for N slots (0: metric_n_[k])
@@ -240,12 +240,13 @@ namespace dem
     void metric_inverse(std::size_t k);
     double trial_trace_change(std::size_t k, double *cd = nullptr) const;
     void reset_side_weights(std::size_t k, bool book);
-    void split_range(std::size_t first, std::size_t np);
+    void split_range(std::size_t first, std::size_t last);
     void traces_range(std::size_t k0, std::size_t k1);
     void return_range(std::size_t first, std::size_t last);
+    void traces_return_range(std::size_t k0, std::size_t k1);
     bool return_trial_slow(std::size_t k, double &Pxx, double &Pyy, double &Pxy);
     void return_element(std::size_t k, double Pxx, double Pyy, double Pxy, double seq0);
-    void correction_range(std::size_t first, std::size_t np);
+    void correction_range(std::size_t first, std::size_t last);
     void mixed_pair_forces();
     void apply_pair_force(std::size_t k, double sig, double tau, bool tangential_damping);
     /// FaceArea::current and the J R of the elements computed (the return pass)
