@@ -346,7 +346,11 @@ namespace dem
 // Loops written to vectorize get AVX-512 and AVX2 clones, chosen at run time by the CPU
 // (the build stays portable: the default clone is plain x86-64). dem/ is compiled with
 // -ffp-contract=off (AVX-512F has fused multiply-adds), so every clone rounds alike:
-// results do not depend on the CPU (bench_dem_lattice's state hash).
+// results do not depend on the CPU (bench_dem_lattice's state hash). Scalar member
+// passes get them too where the three-operand VEX code does measurably less
+// (2026-12-21, cachegrind per element-step of the 224 strip: closure_range 445 -> 383
+// instructions, return_element 155 -> 150, traces_range, half_kick and drift 4-6 each;
+// correction_range and return_range gained nothing and stay plain).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(DEM_NO_CLONES)
 #define DEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
@@ -836,27 +840,30 @@ namespace dem
     // C = sum psi_j r_j^2
     double r2s[32];
     double c[3] = {0, 0, 0};
-    // six slots (2026-12-21): the three sums in the lanes of two vectors, the
-    // weights of two slots in one, from the rows of the shape block (GCC vector
-    // extensions, two lanes: SSE2, the target of this file; every lane does the scalar
-    // operations in the scalar order, so bit for bit; cachegrind, RESULTS.md)
+    // six slots (2026-12-21): the three sums in the lanes of one vector, the
+    // weights of four slots in one and of two in another, from the rows of the shape
+    // block (GCC vector extensions; closure_range, which inlines this, has AVX-512 and
+    // AVX2 clones; every lane does the scalar operations in the scalar order, so bit
+    // for bit; cachegrind, RESULTS.md)
     typedef double v2d __attribute__((vector_size(16)));
     typedef long long v2l __attribute__((vector_size(16)));
+    typedef long long v4l __attribute__((vector_size(32)));
     auto load = [](v2d &v, const double *a) { std::memcpy(&v, a, sizeof v); };
     if constexpr (N == 6)
     {
-      v2d c01 = {0.0, 0.0}, c2w = {0.0, 0.0}; // (c0, c1), (c2, unused)
+      // (c0, c1, c2, unused) in one four-lane vector: (psi0, psi1, psi2, 1 / w) of a
+      // slot is one load (2026-12-21; AVX2 and AVX-512 in closure_range's clones, two
+      // SSE2 halves in its default)
+      v4d c4 = {0.0, 0.0, 0.0, 0.0};
       for (std::size_t o = 0; o < 6; ++o)
       {
         const double r = p.r[slot[o].pair], r2 = r * r;
         r2s[o] = r2;
-        v2d a, b;
-        load(a, shape + 4 * o);
-        load(b, shape + 4 * o + 2);
-        c01 += a * r2;
-        c2w += b * r2;
+        v4d a;
+        std::memcpy(&a, shape + 4 * o, sizeof a);
+        c4 += a * r2;
       }
-      c[0] = c01[0], c[1] = c01[1], c[2] = c2w[0];
+      c[0] = c4[0], c[1] = c4[1], c[2] = c4[2];
     }
     else
       for (std::size_t o = 0; o < nb; ++o)
@@ -880,18 +887,22 @@ namespace dem
     double betas[32];
     if constexpr (N == 6)
     {
+      // slots 0-3 in four lanes, 4-5 in two
       const double *rows = shape + 24;
-      v2l ok = {-1, -1};
-      for (std::size_t h = 0; h < 6; h += 2)
-      {
-        v2d r2, p0, p1, p2, iw;
-        load(r2, r2s + h), load(p0, rows + h), load(p1, rows + 6 + h);
-        load(p2, rows + 12 + h), load(iw, rows + 18 + h);
-        const v2d beta = r2 * ((g[0] * p0 + g[1] * p1) + g[2] * p2) * iw;
-        std::memcpy(betas + h, &beta, sizeof beta);
-        ok &= (beta >= 0.0) & (beta <= 4.0);
-      }
-      if (!(ok[0] & ok[1]))
+      v4d q4, p04, p14, p24, iw4;
+      std::memcpy(&q4, r2s, sizeof q4), std::memcpy(&p04, rows, sizeof p04);
+      std::memcpy(&p14, rows + 6, sizeof p14), std::memcpy(&p24, rows + 12, sizeof p24);
+      std::memcpy(&iw4, rows + 18, sizeof iw4);
+      const v4d b4 = q4 * ((g[0] * p04 + g[1] * p14) + g[2] * p24) * iw4;
+      v2d r2, p0, p1, p2, iw;
+      load(r2, r2s + 4), load(p0, rows + 4), load(p1, rows + 10);
+      load(p2, rows + 16), load(iw, rows + 22);
+      const v2d b2 = r2 * ((g[0] * p0 + g[1] * p1) + g[2] * p2) * iw;
+      std::memcpy(betas, &b4, sizeof b4);
+      std::memcpy(betas + 4, &b2, sizeof b2);
+      const v4l ok4 = (b4 >= 0.0) & (b4 <= 4.0);
+      const v2l ok2 = (b2 >= 0.0) & (b2 <= 4.0);
+      if (!((ok4[0] & ok4[1]) & (ok4[2] & ok4[3]) & (ok2[0] & ok2[1])))
         return false;
     }
     else
@@ -934,12 +945,15 @@ namespace dem
     // alone the springs took -P dbeta without strain (the weighted lattice, elastic,
     // drifted 1.9e-3 of its energy in 8000 steps)
     const double P = e.p_side[k];
+    // the side's arrays by an index into two-pointer tables: no branch on the side
+    // (2026-12-21; the branches on slot[o].second took 13 instructions a slot)
+    double *const beta_of[2] = {ba, bb}, *const dvb_of[2] = {da, db};
     for (std::size_t o = 0; o < nb; ++o)
     {
       const std::size_t pk = slot[o].pair;
-      double &beta = (slot[o].second ? bb : ba)[pk];
-      (slot[o].second ? db : da)[pk & pair_ring_] = P * (betas[o] - beta);
-      beta = betas[o];
+      double *const beta = beta_of[slot[o].second] + pk;
+      dvb_of[slot[o].second][pk & pair_ring_] = P * (betas[o] - *beta);
+      *beta = betas[o];
     }
   }
 
@@ -959,7 +973,7 @@ namespace dem
   //    or the least-squares volume there pump energy);
   //  - otherwise, and on the step the measure changes: the pair-based closure
   //    A / (3 - D (f + c)), which has an energy potential.
-  __attribute__((flatten)) void System::closure_range(std::size_t k0, std::size_t k1)
+  DEM_VECTOR_CLONES __attribute__((flatten)) void System::closure_range(std::size_t k0, std::size_t k1)
   {
     const double D = mc_.D, two_g = 2.0 * mc_.G;
     const bool no_d = std::abs(D) < 1e-12;
@@ -1309,7 +1323,7 @@ namespace dem
 
   // Traces of G^-1 S and G^-1 F over the lattice pairs alone (G the reference
   // fabric), for the trace closure of the next step (plane strain).
-  void System::traces_range(std::size_t k0, std::size_t k1)
+  DEM_VECTOR_CLONES void System::traces_range(std::size_t k0, std::size_t k1)
   {
     for (std::size_t k = k0; k < k1; ++k)
     {
@@ -1370,7 +1384,7 @@ namespace dem
 
   // The radial return of element k from its trial (tsxx_ ...; P = G^-1 F, seq0 the
   // trial sigma_eq), the map of its sides, and its stress.
-  __attribute__((flatten)) void System::return_element(std::size_t k, double Pxx, double Pyy,
+  DEM_VECTOR_CLONES __attribute__((flatten)) void System::return_element(std::size_t k, double Pxx, double Pyy,
                                                        double Pxy, double seq0)
   {
     const MaterialConstants &c = mc_;
@@ -2128,7 +2142,7 @@ namespace dem
 
   // ---------------------------------------------------------------- integrator
 
-  void System::half_kick(double h)
+  DEM_VECTOR_CLONES void System::half_kick(double h)
   {
     for (std::size_t k = 0; k < e.n_local; ++k)
     {
@@ -2185,7 +2199,7 @@ namespace dem
     }
   }
 
-  void System::drift()
+  DEM_VECTOR_CLONES void System::drift()
   {
     const double h = dt_;
     double v2 = 0.0;
