@@ -159,3 +159,95 @@ namespace
     }
   }
 } // namespace
+
+namespace
+{
+  // The volume measures of full neighbourhoods are exact for affine motion: an affine
+  // map F of a free 9 x 9 block, applied to the positions at rest, must give every
+  // interior element ln J = ln det F on the first force computation.
+  //  - a full hexagon (isotropic reference fabric): the split closure's metric fit
+  //    (metric_fit<6>, C = sum psi_j r_j^2, the four-lane kernel of 2026-12-21);
+  //  - an element given a seventh link (to the element two columns on, a welded pair
+  //    in the sliding scene): its reference fabric is anisotropic, so in plane strain
+  //    it takes the least-squares measure ln(det B / det R), B = sum r (x) X computed
+  //    where read (least_squares_sums, since 2026-12-21), checked here against the
+  //    same sum formed independently from the positions and reference vectors.
+  // Tolerance 1e-12 on ln J (~0.5 %): the terms are O(d^2) sums of seven products,
+  // rounding leaves ~1e-15; a dropped or wrong term of B or C moves ln J by O(1e-3)
+  // (F differs from a rotation by ~1 %). Checked: the seventh pair left out of B,
+  // X for Y in one of its sums, the sixth slot left out of C each fail (a transposed B
+  // has the same determinant and passes).
+  TEST(VolumeMeasure, FullNeighbourhoodsMeasureTheVolumeOfAnAffineMapExactly)
+  {
+    const double F[2][2] = {{1.012, 0.004}, {-0.003, 0.991}};
+    const double lndet = std::log(F[0][0] * F[1][1] - F[0][1] * F[1][0]);
+    for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
+    {
+      dem::System s;
+      s.material = test::bronze();
+      s.prm.plane_state = ps;
+      const dem::HexGeometry g(s.prm.element_size, s.material.density);
+      s.box = dem::periodic_box(9, 9, g.d, false, false);
+      dem::add_hex_block(s.e, 9, 9, 0.25 * g.d, 0.25 * g.d, g, dem::Origin::lower);
+      dem::link_neighbours(s.e, s.p, s.box, g);
+      // the element nearest the centre and the one two columns on (distance 2 d)
+      auto nearest = [&](double x, double y) {
+        std::size_t best = 0;
+        for (std::size_t k = 1; k < s.e.size(); ++k)
+          if (std::hypot(s.e.x[k] - x, s.e.y[k] - y) <
+              std::hypot(s.e.x[best] - x, s.e.y[best] - y))
+            best = k;
+        return best;
+      };
+      double cx = 0, cy = 0;
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+        cx += s.e.x[k] / s.e.size(), cy += s.e.y[k] / s.e.size();
+      const std::size_t a = nearest(cx, cy);
+      const std::size_t b = nearest(s.e.x[a] + 2 * g.d, s.e.y[a]);
+      ASSERT_NEAR(s.e.x[b] - s.e.x[a], 2 * g.d, 1e-6 * g.d);
+      s.p.add_linked(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), g.d, g.d,
+                     g.face_area, s.e.x[b] - s.e.x[a], s.e.y[b] - s.e.y[a]);
+      s.setup();
+      ASSERT_EQ(s.linked_neighbours(a), 7);
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+      {
+        const double x = s.e.x[k], y = s.e.y[k];
+        s.e.x[k] = F[0][0] * x + F[0][1] * y;
+        s.e.y[k] = F[1][0] * x + F[1][1] * y;
+      }
+      s.compute_forces();
+      std::size_t split = 0;
+      for (std::size_t k = 0; k < s.e.size(); ++k)
+      {
+        if (k == a || k == b || s.linked_neighbours(k) != 6)
+          continue;
+        EXPECT_EQ(s.e.volume_measure[k], static_cast<std::uint8_t>(dem::VolumeMeasure::split));
+        EXPECT_NEAR(s.e.ln_j[k], lndet, 1e-12) << "element " << k;
+        ++split;
+      }
+      EXPECT_GE(split, 40u); // the interior of the 9 x 9 block: 7 x 7 but a and b
+      if (ps == dem::PlaneState::plane_stress)
+        continue; // seven links keep the pair-based closure in plane stress
+      EXPECT_EQ(s.e.volume_measure[a],
+                static_cast<std::uint8_t>(dem::VolumeMeasure::least_squares));
+      double bxx = 0, bxy = 0, byx = 0, byy = 0, rxx = 0, rxy = 0, ryy = 0;
+      for (std::size_t k = 0; k < s.p.size(); ++k)
+      {
+        if (static_cast<std::size_t>(s.p.i[k]) != a && static_cast<std::size_t>(s.p.j[k]) != a)
+          continue;
+        const double rx = s.e.x[s.p.j[k]] - s.e.x[s.p.i[k]];
+        const double ry = s.e.y[s.p.j[k]] - s.e.y[s.p.i[k]];
+        const double X = s.p.xref[k], Y = s.p.yref[k];
+        bxx += rx * X, bxy += rx * Y, byx += ry * X, byy += ry * Y;
+        rxx += X * X, rxy += X * Y, ryy += Y * Y;
+      }
+      const double independent = std::log((bxx * byy - bxy * byx) / (rxx * ryy - rxy * rxy));
+      EXPECT_NEAR(s.e.ln_j[a], independent, 1e-13);
+      EXPECT_NEAR(s.e.ln_j[a], lndet, 1e-12);
+      std::printf("%s: %zu split elements, ln J of the seven-link element %.15f, "
+                  "independent %.15f, ln det F %.15f\n",
+                  ps == dem::PlaneState::plane_strain ? "plane strain" : "plane stress", split,
+                  s.e.ln_j[a], independent, lndet);
+    }
+  }
+} // namespace
