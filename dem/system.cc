@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -1285,8 +1286,8 @@ namespace dem
   void System::reference_fabric(std::size_t k, double &ga, double &gb, double &gc) const
   {
     ga = gxx_[k], gb = gxy_[k], gc = gyy_[k];
-    if (isotropic_fabric(ga, gb, gc))
-      return; // (rotate_reference_fabric leaves it; B is not needed)
+    if (fabric_class_[k] & 2)
+      return; // isotropic (rotate_reference_fabric leaves it; B is not needed)
     double bxx, bxy, byx, byy;
     least_squares_sums(k, bxx, bxy, byx, byy);
     rotate_reference_fabric(ga, gb, gc, bxx, bxy, byx, byy);
@@ -2078,7 +2079,7 @@ namespace dem
         schedule_.build(n, np, p.i.data(), p.j.data());
         // a dry run (the schedule depends on the pairs alone): how far apart in the
         // pairs the passes run, so the size of the ring of scratch by pair
-        schedule_.run(kinds, 6, [](std::size_t, std::size_t, std::size_t) {});
+        schedule_.run(kinds, std::size(kinds), [](std::size_t, std::size_t, std::size_t) {});
         pipeline_ring_ = PassSchedule::pair_chunk;
         while (pipeline_ring_ < 2 * schedule_.pair_span() + PassSchedule::pair_chunk)
           pipeline_ring_ *= 2;
@@ -2090,7 +2091,7 @@ namespace dem
       static constexpr void (System::*passes[])(std::size_t, std::size_t) = {
           &System::reset_range,  &System::kinematics_range,      &System::closure_range,
           &System::split_range, &System::traces_return_range, &System::correction_range};
-      schedule_.run(kinds, 6, [this](std::size_t pass, std::size_t begin, std::size_t end)
+      schedule_.run(kinds, std::size(kinds), [this](std::size_t pass, std::size_t begin, std::size_t end)
                     { (this->*passes[pass])(begin, end); });
       defer_plastic_ = false;
       for (double w : deferred_plastic_)

@@ -19,9 +19,10 @@ namespace test
     return m;
   }
 
-  /// nx x ny hexagonal lattice, optionally periodic; setup() called.
-  inline void make_lattice(dem::System &s, std::size_t nx, std::size_t ny, bool px, bool py,
-                           const dem::Material &m, dem::PlaneState ps)
+  /// nx x ny hexagonal lattice, optionally periodic, its neighbours linked; setup() not
+  /// yet called (a test may add pairs first). Returns the lattice's geometry.
+  inline dem::HexGeometry lay_lattice(dem::System &s, std::size_t nx, std::size_t ny, bool px,
+                                      bool py, const dem::Material &m, dem::PlaneState ps)
   {
     s.material = m;
     s.prm.plane_state = ps;
@@ -29,6 +30,14 @@ namespace test
     s.box = dem::periodic_box(nx, ny, g.d, px, py);
     dem::add_hex_block(s.e, nx, ny, 0.25 * g.d, 0.25 * g.d, g, dem::Origin::lower);
     dem::link_neighbours(s.e, s.p, s.box, g);
+    return g;
+  }
+
+  /// nx x ny hexagonal lattice, optionally periodic; setup() called.
+  inline void make_lattice(dem::System &s, std::size_t nx, std::size_t ny, bool px, bool py,
+                           const dem::Material &m, dem::PlaneState ps)
+  {
+    lay_lattice(s, nx, ny, px, py, m, ps);
     s.setup();
   }
 

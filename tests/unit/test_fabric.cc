@@ -184,12 +184,7 @@ namespace
     for (auto ps : {dem::PlaneState::plane_stress, dem::PlaneState::plane_strain})
     {
       dem::System s;
-      s.material = test::bronze();
-      s.prm.plane_state = ps;
-      const dem::HexGeometry g(s.prm.element_size, s.material.density);
-      s.box = dem::periodic_box(9, 9, g.d, false, false);
-      dem::add_hex_block(s.e, 9, 9, 0.25 * g.d, 0.25 * g.d, g, dem::Origin::lower);
-      dem::link_neighbours(s.e, s.p, s.box, g);
+      const dem::HexGeometry g = test::lay_lattice(s, 9, 9, false, false, test::bronze(), ps);
       // the element nearest the centre and the one two columns on (distance 2 d)
       auto nearest = [&](double x, double y) {
         std::size_t best = 0;
